@@ -19,7 +19,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import lfilter
 
 STEPS_PER_TIME_CONSTANT = 50
 
@@ -68,6 +67,8 @@ def bounded_gauss_markov(
     x = np.zeros((n, n_channels))
     # linear part by a recursive filter (C loop); the saturated recursion only from the first
     # step that reaches the bound (the clip is the identity before it)
+    from scipy.signal import lfilter  # here: importing scipy.signal costs ~1 s of CPU
+
     x[1:] = lfilter([1.0], [1.0, -phi], kick, axis=0)
     hit = np.flatnonzero(np.any(np.abs(x) > bound, axis=1))
     if hit.size:

@@ -64,32 +64,28 @@ def load_map(position, about=(0.0, 0.0, 0.0)) -> np.ndarray:
 
 def volume_moments(model: TankModel) -> tuple[float, np.ndarray, np.ndarray]:
     """(V [m³], ∫x dV (3) [m⁴], ∫x xᵀ dV (3 × 3) [m⁵]) of the liquid mesh, tank axes (Gauss
-    quadrature of the FE mesh: exact for straight-sided elements; tanks of revolution by the
-    meridian integrals with ∫cos²θ dθ = π)."""
-    import skfem
-    from skfem import Functional
+    quadrature of order 4 on the mesh's isoparametric map, all elements at once: exact for
+    straight-sided elements; tanks of revolution by the meridian integrals with
+    ∫cos²θ dθ = π)."""
+    from skfem.quadrature import get_quadrature
 
     mesh = model.mesh.mesh
+    mapping = mesh.mapping()
+    X, w = get_quadrature(mesh.refdom, 4)
+    x = mapping.F(X)  # (dim, elements, points) [m]
+    dx = np.abs(mapping.detDF(X)) * w  # (elements, points) [m^dim]
     if model.is_revolution:
-        basis = skfem.Basis(mesh, skfem.ElementQuad1(), intorder=4)
-
-        def f(expr):
-            return float(Functional(lambda w: expr(w.x[0], w.x[1]) * w.x[0]).assemble(basis))
-
+        r, z = x
+        dA = r * dx  # ∫ · r dr dz
         two_pi = 2.0 * math.pi
-        V = two_pi * f(lambda r, z: 1.0 + 0 * r)
-        mz = two_pi * f(lambda r, z: z)
-        rr = math.pi * f(lambda r, z: r * r)  # ∫x² dV = ∫y² dV
-        zz = two_pi * f(lambda r, z: z * z)
+        V = two_pi * float(dA.sum())
+        mz = two_pi * float(np.sum(z * dA))
+        rr = math.pi * float(np.sum(r * r * dA))  # ∫x² dV = ∫y² dV
+        zz = two_pi * float(np.sum(z * z * dA))
         return V, np.array([0.0, 0.0, mz]), np.diag([rr, rr, zz])
-    basis = skfem.Basis(mesh, skfem.ElementHex1(), intorder=4)
-    V = float(Functional(lambda w: 1.0 + 0 * w.x[0]).assemble(basis))
-    m1 = np.array([float(Functional(lambda w, i=i: w.x[i]).assemble(basis)) for i in range(3)])
-    m2 = np.empty((3, 3))
-    for i in range(3):
-        for j in range(i, 3):
-            v = float(Functional(lambda w, i=i, j=j: w.x[i] * w.x[j]).assemble(basis))
-            m2[i, j] = m2[j, i] = v
+    V = float(dx.sum())
+    m1 = np.einsum("ieq,eq->i", x, dx)
+    m2 = np.einsum("ieq,jeq,eq->ij", x, x, dx)
     return V, m1, m2
 
 
