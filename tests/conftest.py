@@ -9,6 +9,21 @@ import pytest
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _tank_cache(tmp_path_factory):
+    """The tank set-up cache (slosh_cli.tank.cache) of a test session lives in the session's
+    temporary folder, shared by the xdist workers (and the CLI subprocesses, which inherit the
+    environment): a test run never reads a cache left by an earlier run or another checkout."""
+    if "SLOSH_CACHE_DIR" in os.environ:
+        yield
+        return
+    base = tmp_path_factory.getbasetemp()
+    root = base.parent if base.name.startswith("popen-gw") else base
+    os.environ["SLOSH_CACHE_DIR"] = str(root / "slosh-cache")
+    yield
+    os.environ.pop("SLOSH_CACHE_DIR", None)
+
+
 def pytest_collection_modifyitems(config, items):
     """Modules holding a slow test run first (stable: the order within a module and
     among the other modules is kept). Under pytest-xdist (`make test`, whole files per worker)
