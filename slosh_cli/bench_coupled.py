@@ -47,7 +47,6 @@ def bench_coupled(hours: float = 1.0) -> dict:
         c.outputs.plots = False
         for k, v in outputs.items():
             setattr(c.outputs, k, v)
-        c._source_path, c._source_text = base._source_path, base._source_text
         return c
 
     res = {}
@@ -66,7 +65,6 @@ def bench_coupled(hours: float = 1.0) -> dict:
         t_u, _ = _timed(lambda: run_coupled_case(unc, tmp / "u.h5"))
         ship = case()
         ship.tanks = []
-        ship._source_path = base._source_path
         t_s, _ = _timed(lambda: run_ship_case(ship, tmp / "s.h5"))
     rtf = duration / t_c
     res.update(coupled_s=t_c, coupled_with_reference_s=t_cu, uncoupled_s=t_u, ship_s=t_s,
@@ -86,7 +84,6 @@ def bench_coupled(hours: float = 1.0) -> dict:
 def _short(c):
     s = c.model_copy(deep=True)
     s.simulation.duration = 10.0
-    s._source_path, s._source_text = c._source_path, c._source_text
     return s
 
 

@@ -254,8 +254,8 @@ def check_case(case, base_dir=None) -> list[str]:
     """Check a validated case before a run (module docstring). Returns the warnings (plain
     sentences naming the case keys); raises :class:`SloshInputError` for what cannot give a
     meaningful result. ``base_dir`` resolves relative files of the case (default: its folder)."""
-    if base_dir is None and getattr(case, "_source_path", None) is not None:
-        base_dir = case._source_path.parent
+    if base_dir is None:
+        base_dir = case.base_dir
     from slosh_cli.mesh.estimate import check_case as check_sizes
 
     warnings: list[str] = []

@@ -102,6 +102,13 @@ def _model_at(model: type[BaseModel], data: Any, loc: tuple[Any, ...]) -> type[B
     return current if isinstance(current, type) and issubclass(current, BaseModel) else None
 
 
+def _bare(tp: Any) -> Any:
+    """``tp`` without its ``Annotated`` layers."""
+    while typing.get_origin(tp) is typing.Annotated:
+        tp = typing.get_args(tp)[0]
+    return tp
+
+
 def _unwrap(tp: Any, node: Any) -> Any:
     """Strip Optional/Annotated/Union down to the model that fits ``node`` (by its ``type`` tag)."""
     for _ in range(8):
@@ -110,8 +117,10 @@ def _unwrap(tp: Any, node: Any) -> Any:
             tp = typing.get_args(tp)[0]
             continue
         if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)):
-            options = [a for a in typing.get_args(tp) if a is not type(None)]
+            options = [_bare(a) for a in typing.get_args(tp) if a is not type(None)]
             models = [a for a in options if isinstance(a, type) and issubclass(a, BaseModel)]
+            if isinstance(node, dict) and len(models) == 1:
+                return models[0]  # a mapping is the model of a model-or-number union
             tag = node.get("type") if isinstance(node, dict) else None
             for m in models:
                 f = m.model_fields.get("type")
@@ -382,6 +391,4 @@ def load_case(path: str | Path):
 
     data, root, text = read_yaml(path)
     case = validate(Case, data, str(path), root)
-    case._source_path = Path(path).resolve()
-    case._source_text = text
-    return case
+    return case.attach_source(path, text)

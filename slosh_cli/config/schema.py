@@ -11,7 +11,7 @@ import math
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import Field, PrivateAttr, field_validator, model_validator
+from pydantic import Discriminator, Field, PrivateAttr, Tag, field_validator, model_validator
 
 from slosh_cli.config.environment import Environment
 from slosh_cli.config.fields import Strict, field
@@ -210,6 +210,29 @@ class InitialSurface(Strict):
     )
 
 
+class ModeBand(Strict):
+    """The sloshing modes a reduced tank model keeps, by frequency."""
+
+    omega_max: float = field(
+        unit="rad/s",
+        gt=0.0,
+        doc="keep the sloshing modes of natural frequency up to omega_max (the others by their "
+        "static residual)",
+    )
+
+
+def _mode_spec_kind(v) -> str:
+    return "band" if isinstance(v, dict | ModeBand) else "count"
+
+
+#: ``tanks[i].modes``: a count of sloshing modes, or a frequency band (one branch's errors only).
+ModeSpec = Annotated[
+    Annotated[Annotated[int, Field(ge=1, strict=True)], Tag("count")]
+    | Annotated[ModeBand, Tag("band")],
+    Discriminator(_mode_spec_kind),
+]
+
+
 class Tank(Strict):
     """One cargo tank: geometry (tank frame, z up, origin at the bottom centre), filling, liquid."""
 
@@ -248,6 +271,22 @@ class Tank(Strict):
         "modes, fast; incompressible liquid with a free surface only), 'direct' (sparse Newmark "
         "on every DOF), 'auto' = modal when sound_speed is .inf and there is a free surface",
     )
+
+    modes: ModeSpec | None = field(
+        None,
+        doc="reduced tank model (modal solver): the number of lowest sloshing modes kept, or "
+        "{omega_max: rad/s}; the dropped modes act through their static residual (exact at "
+        "zero frequency, the full model with every mode). Default: every mode",
+    )
+
+    @model_validator(mode="after")
+    def _reduced_needs_modes(self):
+        if self.modes is not None and self.solver == "direct":
+            raise ValueError(
+                "modes (a reduced modal model) needs the modal solver; it is not available with "
+                "solver: direct"
+            )
+        return self
 
     @model_validator(mode="after")
     def _damping_needs_modes(self):
@@ -354,6 +393,28 @@ class Case(Strict):
 
     _source_path: Path | None = PrivateAttr(None)
     _source_text: str | None = PrivateAttr(None)
+
+    @property
+    def source_path(self) -> Path | None:
+        """The case file this case was read from (absolute), or None (built in Python)."""
+        return self._source_path
+
+    @property
+    def source_text(self) -> str | None:
+        """The text of that file as read (stored in every output file), or None."""
+        return self._source_text
+
+    @property
+    def base_dir(self) -> Path | None:
+        """The folder relative file paths of the case (tables, hull files) are resolved from."""
+        return self._source_path.parent if self._source_path is not None else None
+
+    def attach_source(self, path, text: str | None = None) -> Case:
+        """Record the file the case comes from (and its text); returns the case itself. A copy
+        (``model_copy``) keeps them."""
+        self._source_path = Path(path).resolve() if path is not None else None
+        self._source_text = text
+        return self
 
     @field_validator("name")
     @classmethod

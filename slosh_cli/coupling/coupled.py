@@ -61,17 +61,12 @@ class CoupledSetup:
     p_frozen: object = None
 
 
-#: default interval [s] of the field rows (free surface, wall section) of a coupled run
-FIELD_INTERVAL = 0.5
-
-
 def field_every_rows(case) -> int:
-    """Output rows between two rows of the fields of a coupled run: ``outputs.field_interval``
-    [s] (default :data:`FIELD_INTERVAL`) over the output interval, at least 1."""
-    sim = case.simulation
-    interval = case.outputs.field_interval
-    interval = FIELD_INTERVAL if interval is None else interval
-    return max(1, int(round(interval / (sim.dt * sim.output_every))))
+    """Output rows between two rows of the fields of a run with a vessel
+    (:func:`slosh_cli.coupling.prescribed.field_every_rows`)."""
+    from slosh_cli.coupling.prescribed import field_every_rows as rows
+
+    return rows(case, vessel=True)
 
 
 def integrator_of(case) -> str:
@@ -169,53 +164,6 @@ def _settle(run, q_t: np.ndarray) -> None:
     run.states = states
 
 
-def _tank_runs(case, dt: float, base_dir) -> list:
-    """Build, assemble and condense every tank of a coupled case (``prepare`` of the
-    prescribed-motion runs, with no motion)."""
-    from slosh_cli.coupling.prescribed import Still, choose_solver, mode_elevation, prepare
-    from slosh_cli.tank.model import build_tank
-
-    runs = []
-    for i, tank in enumerate(case.tanks):
-        if tank.motion is not None:
-            raise SloshInputError(
-                f"tanks[{i}].motion: a tank of a case with a vessel moves with the ship; "
-                "'motion:' is for tank-only runs (remove it, or remove the vessel)"
-            )
-        init = tank.initial
-        harmonics = (0, 1) if init is None else tuple(range(max(2, init.mode + 1)))
-        model = build_tank(tank, harmonics=harmonics)
-        try:
-            choose_solver(model, tank.solver)
-        except SloshInputError as exc:
-            raise SloshInputError(f"tanks[{i}].solver: {exc}") from exc
-        if tank.damping > 0 and choose_solver(model, tank.solver) != "modal":
-            raise SloshInputError(
-                f"tanks[{i}].damping: sloshing damping needs the modal solver, but tank "
-                f"{tank.name!r} is solved directly (compressible liquid or a full tank)"
-            )
-        zeta0 = None
-        if init is not None:
-            zeta0 = mode_elevation(model, init.mode, init.amplitude, f"tanks[{i}].initial")
-        try:
-            run = prepare(
-                model,
-                Still(),
-                dt,
-                probes=case.outputs.probes,
-                initial_elevation=zeta0,
-                solver=tank.solver,
-                wall_probes=case.outputs.wall_probes,
-                load_point=tank.load_point,
-            )
-        except SloshInputError as exc:
-            where = "outputs.wall_probes" if "wall probe" in str(exc) else "outputs.probes"
-            raise SloshInputError(f"{where} (tank {tank.name!r}): {exc}") from exc
-        run.particles = None  # particle kinematics: tank-only runs
-        runs.append(run)
-    return runs
-
-
 def _bookkeeping(case, p, runs, g: float) -> tuple[object, object, dict]:
     """(p_dry, p_frozen, figures): the dry ship and the ship with frozen liquids (module
     docstring), and the displacement balance."""
@@ -292,6 +240,7 @@ def build_coupled(case, base_dir=None) -> CoupledSetup:
     the displacement, a motion on a tank, a solver or damping that does not apply."""
     import time
 
+    from slosh_cli.coupling.prescribed import case_runs, merge_timings
     from slosh_cli.coupling.tanks import TankSet
     from slosh_cli.coupling.vessel import params_from_case, peak_frequency
 
@@ -299,7 +248,7 @@ def build_coupled(case, base_dir=None) -> CoupledSetup:
     sim = case.simulation
     p = params_from_case(case, omega_peak=peak_frequency(case))
     check_tanks_in_ship(case, p.db)
-    runs = _tank_runs(case, sim.dt, base_dir)
+    runs = case_runs(case, sim.dt, base_dir, vessel=True)
     t1 = time.perf_counter()
     g = runs[0].comps[0].fe.g if runs else G
     if runs:
@@ -320,15 +269,10 @@ def build_coupled(case, base_dir=None) -> CoupledSetup:
         _, S_x = motion_maps(r.model.position, g, x0.size)
         _settle(r, S_x @ x0)
     coupled = bool(sim.coupled)
-    tanks = (
-        TankSet(runs, sim.dt, g, damping=[t.damping for t in case.tanks], feedback=coupled)
-        if runs
-        else None
-    )
+    tanks = TankSet(runs, sim.dt, g, feedback=coupled) if runs else None
     timings = {"tanks_s": t1 - t0}
     for r in runs:
-        for k, val in r.timings.items():
-            timings[k] = timings.get(k, 0.0) + val
+        merge_timings(timings, r.timings)
     return CoupledSetup(
         case,
         p_dry if coupled else p_frozen,
@@ -498,6 +442,7 @@ def simulate_coupled(
         "start_ramp_s": L["ramp_time"],
         "radiation": case.vessel.radiation if case.vessel.type == "database" else "lumped",
         **{f"mass_{k}" if not k.startswith("mass") else k: v for k, v in setup.bookkeeping.items()},
+        **{f"setup_{k}": v for k, v in setup.timings.items()},
     }
     out["setup"] = setup
     if keep_states:  # per run, per component: the (η, η̇) rows of every output row
@@ -559,6 +504,7 @@ def run_coupled_case(case, out_path, progress=None, *, base_dir=None) -> Path:
     iteration statistics, mass bookkeeping. ``progress(step, n_steps)``. Returns the path."""
     from slosh_cli.coupling.kernel import n_steps_of
     from slosh_cli.coupling.prescribed import HISTORIES as TANK_HISTORIES
+    from slosh_cli.coupling.prescribed import write_tank_statics
     from slosh_cli.coupling.ship_run import (
         _DP_KEYS,
         HISTORIES,
@@ -567,8 +513,8 @@ def run_coupled_case(case, out_path, progress=None, *, base_dir=None) -> Path:
     )
     from slosh_cli.io.hdf5 import ResultWriter
 
-    if base_dir is None and case._source_path is not None:
-        base_dir = case._source_path.parent
+    if base_dir is None:
+        base_dir = case.base_dir
     out_path = Path(out_path)
     n_steps = n_steps_of(case.simulation.duration, case.simulation.dt)
     cb = _fraction_progress(progress, n_steps)
@@ -584,7 +530,7 @@ def run_coupled_case(case, out_path, progress=None, *, base_dir=None) -> Path:
         for msg in notes:
             w.warn(msg)
         for r in setup.runs:
-            _write_tank_statics(w, r)
+            write_tank_statics(w, r)
         created = {"done": False}
 
         def sink(t, vrows, tank_rows, tank_fields):
@@ -658,29 +604,3 @@ def _write_uncoupled_reference(w, case, setup, base_dir) -> None:
         ("nu", "m/s, m/s, m/s, rad/s, rad/s, rad/s", "velocity, body axes, liquids frozen"),
     ):
         w.add_static(f"vessel_uncoupled/{k}", H[k], units, long_name)
-
-
-def _write_tank_statics(w, r) -> None:
-    """Coordinates, hydrostatic fields and attributes of one tank group (as tank-only runs)."""
-    grp = f"tanks/{r.model.name}"
-    post = r.post
-    w.add_static(f"{grp}/free_surface_xy", post.fs_xy, "m", "free-surface points (x, y), tank axes")
-    w.add_static(f"{grp}/probe_xy", post.probe_xy, "m", "free-surface probes (x, y), tank axes")
-    w.add_static(f"{grp}/wall_xyz", post.wall_xyz, "m", "wall-pressure points, tank axes")
-    if len(post.wall_probe_xyz):
-        w.add_static(
-            f"{grp}/wall_probe_xyz", post.wall_probe_xyz, "m", "wall probes (x, y, z), tank axes"
-        )
-    w.add_static(
-        f"{grp}/wall_pressure_hydrostatic",
-        post.wall_hydrostatic,
-        "Pa",
-        "upright hydrostatic pressure rho g (h - z) at wall_xyz",
-    )
-    g = w.file[grp]
-    g.attrs["mass_kg"] = r.model.mass
-    g.attrs["depth_m"] = r.model.properties.depth
-    g.attrs["position_m"] = np.asarray(r.model.position)
-    g.attrs["density_kg_m3"] = r.model.density
-    g.attrs["load_point_m"] = np.asarray(r.load_point, dtype=float)
-    g.attrs["solver"] = r.solver

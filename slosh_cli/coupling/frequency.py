@@ -36,26 +36,26 @@ DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
 
 # --------------------------------------------------------------------------- tank coefficients
-def _modal_response(c, mm, zeta, omega):
-    """diag(1/(λ − ω² + 2iζω_kω)) (n_m,) of a modal component; the zero mode answers 0."""
-    lam = mm.omega2
-    wk = np.sqrt(np.maximum(lam, 0.0))
-    z = np.where(mm.zero, 0.0, zeta)
-    den = lam - omega**2 + 2j * z * wk * omega
+def _modal_response(st, omega):
+    """diag(1/(λ − ω² + 2iζω_kω)) (n_m,) of a modal component (its stepper ``st``: λ and 2ζω_k of
+    :class:`~slosh_cli.coupling.modal.ModalNewmark`); the zero mode answers 0."""
+    zero = st.model.zero
+    lam = st.lam
+    den = lam - omega**2 + 1j * st.two_zw * omega
     # exactly at an undamped mode the coupled response is finite but H is not: keep it finite
     tiny = 1e-12 * np.maximum(lam, 1e-300)
     den = np.where(np.abs(den) < tiny, tiny, den)
-    return np.where(mm.zero, 0.0, 1.0 / np.where(mm.zero, 1.0, den))
+    return np.where(zero, 0.0, 1.0 / np.where(zero, 1.0, den))
 
 
 class TankResponse:
     """Frequency-domain response of one tank (a started :class:`TankRun`): ``at(ω, X̂)`` the
     complex component amplitudes for the ship motion amplitudes X̂ (6,), ``load(ω)`` the 6 × 6
-    H(ω) of the module docstring (body axes about CO), ``outputs(ω, X̂)`` the named outputs."""
+    H(ω) of the module docstring (body axes about CO), ``outputs(ω, X̂)`` the named outputs.
+    The sloshing damping is the run's (its modal steppers', ``tanks[i].damping``)."""
 
-    def __init__(self, run, g: float, zeta: float = 0.0):
+    def __init__(self, run, g: float):
         self.run = run
-        self.zeta = float(zeta)
         self.S_a, self.S_x = motion_maps(run.model.position, g, 6)
         self.T_b = load_map(run.model.position)
 
@@ -72,7 +72,7 @@ class TankResponse:
             qc = c.S @ Qm
             if r.solver == "modal":
                 mm = st.model
-                eta = _modal_response(c, mm, self.zeta, omega)[:, None] * (mm.gamma @ qc)
+                eta = _modal_response(st, omega)[:, None] * (mm.gamma @ qc)
                 out.append((eta, qc))
             else:
                 out.append((_direct_solve(c.fe, st, omega, c.fe.B @ qc), qc))
@@ -184,8 +184,7 @@ def coupled_raos(setup, omega, headings) -> RAOResult:
     if p_dry is None:  # an uncoupled case: the dry ship all the same
         p_dry, _, _ = _bookkeeping(setup.case, setup.p_loaded, setup.runs, g)
     _, p_frozen, _ = _bookkeeping(setup.case, setup.p_loaded, setup.runs, g)
-    tanks = setup.case.tanks
-    resp = [TankResponse(r, g, t.damping) for r, t in zip(setup.runs, tanks, strict=True)]
+    resp = [TankResponse(r, g) for r in setup.runs]
     w = np.atleast_1d(np.asarray(omega, float))
     beta = np.atleast_1d(np.asarray(headings, float))
     nw, nb = w.size, beta.size
@@ -356,7 +355,7 @@ def spectral_statistics(result: RAOResult, case, duration: float | None = None) 
     if env is None or env.waves is None or env.waves.spectrum == "regular":
         return {}
     wv = env.waves
-    spec, _ = spectrum_of(wv, case._source_path.parent if case._source_path else None)
+    spec, _ = spectrum_of(wv, case.base_dir)
     bs, wt = sea_headings(case)
     w = result.omega
     S = spec(w)

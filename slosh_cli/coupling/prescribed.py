@@ -23,6 +23,7 @@ from slosh_cli.coupling.newmark import Newmark, State
 from slosh_cli.errors import SloshInputError
 from slosh_cli.tank import modal as tank_modal
 from slosh_cli.tank import response as rsp
+from slosh_cli.tank.cache import build_modal_cached
 from slosh_cli.tank.model import TankModel
 from slosh_cli.tank.motion import Kinematics, PrescribedMotion
 
@@ -129,6 +130,8 @@ def prepare(
     solver: str = "auto",
     wall_probes=(),
     load_point=(0.0, 0.0, 0.0),
+    damping: float = 0.0,
+    modes=None,
 ) -> TankRun:
     """Set up and start one tank: at rest in the tank frame at t = 0 (flat surface, unless
     ``initial_elevation`` gives ζ₀ [m]: a function ``(x, y)`` of the tank-axes free surface, or
@@ -136,7 +139,10 @@ def prepare(
     revolution a function is split into its m = 0 and m = 1 (cos, sin) Fourier parts round
     each free-surface radius; higher harmonics are not simulated and are dropped. ``solver``:
     "auto", "modal" or "direct" (:func:`choose_solver`); ``wall_probes`` [[x, y, z], ...] m,
-    tank axes; ``load_point`` [m, body axes] the reference point of ``load_on_vessel``."""
+    tank axes; ``load_point`` [m, body axes] the reference point of ``load_on_vessel``;
+    ``damping`` ζ: fraction of critical of every sloshing mode (modal solver); ``modes``: the
+    reduced modal model — a number of sloshing modes, an object with ``omega_max`` [rad/s], or
+    None (every mode; :func:`slosh_cli.tank.modal.truncate`)."""
     kind = choose_solver(model, solver)
     comps = rsp.components(model)
     post = rsp.postprocessor(model, probes, wall_probes=wall_probes)
@@ -165,7 +171,7 @@ def prepare(
     if not model.is_revolution and len(post.probe_xy) and len(fe.fs):
         pops = rsp.particle_operators(fe, post.probe_xy, model.properties.depth)
     if kind == "modal":
-        run = _prepare_modal(model, motion, dt, comps, post, q0, p_fs0s, pops)
+        run = _prepare_modal(model, motion, dt, comps, post, q0, p_fs0s, pops, damping, modes)
     else:
         steppers, states = [], []
         shared = {}
@@ -192,9 +198,10 @@ def prepare(
     return run
 
 
-def _prepare_modal(model, motion, dt, comps, post, q0, p_fs0s, pops) -> TankRun:
+def _prepare_modal(model, motion, dt, comps, post, q0, p_fs0s, pops, damping=0.0, modes=None):
     """Condensed modal models (one per distinct FE model: the cos and sin parts of a tank of
-    revolution share theirs) with every output operator projected, and their steppers."""
+    revolution share theirs) with every output operator projected — reduced to ``modes`` with the
+    static residual of the others — and their steppers (:class:`TankRun`)."""
     groups: dict = {}
     for ci, c in enumerate(comps):
         ops = groups.setdefault(id(c.fe), (c.fe, {}))[1]
@@ -208,14 +215,17 @@ def _prepare_modal(model, motion, dt, comps, post, q0, p_fs0s, pops) -> TankRun:
     models = {}
     timings: dict = {}
     for key, (fe, ops) in groups.items():
-        mm = tank_modal.build_modal(fe, model.mesh.grid[fe.dofs], ops)
+        mm = build_modal_cached(fe, model.mesh.grid[fe.dofs], ops)
+        merge_timings(timings, mm.timings)
+        if modes is not None:
+            count = modes if isinstance(modes, int) else None
+            omega_max = getattr(modes, "omega_max", None)
+            mm = tank_modal.truncate(mm, tank_modal.select_modes(mm, count, omega_max))
         models[key] = mm
-        for k, v in mm.timings.items():
-            timings[k] = timings.get(k, 0.0) + v
     steppers, states, projections = [], [], []
     for ci, (c, p_fs0) in enumerate(zip(comps, p_fs0s, strict=True)):
         mm = models[id(c.fe)]
-        st = ModalNewmark(mm, dt)
+        st = ModalNewmark(mm, dt, zeta=damping)
         steppers.append(st)
         states.append(st.start(c.S @ q0, p_fs0))
         projections.append({name: P for (name, cj), P in mm.ops.items() if cj == ci})
@@ -230,6 +240,17 @@ def _prepare_modal(model, motion, dt, comps, post, q0, p_fs0s, pops) -> TankRun:
         projections=projections,
         timings=timings,
     )
+
+
+def merge_timings(into: dict, more: dict) -> dict:
+    """Add the set-up times [s] of ``more`` to ``into``; text entries (the cache: "hit", "miss",
+    "off") stay when they agree and become "mixed" when they do not."""
+    for k, v in more.items():
+        if isinstance(v, str):
+            into[k] = v if into.get(k, v) == v else "mixed"
+        else:
+            into[k] = into.get(k, 0.0) + v
+    return into
 
 
 def _particle_acc(ops, gx, gy, pdd, q) -> np.ndarray:
@@ -254,46 +275,82 @@ def _advance_particles(run: TankRun, q: np.ndarray, dt: float) -> None:
     pt["acc"], pt["vel"] = acc, vel
 
 
-def outputs(run: TankRun, disp: np.ndarray) -> dict[str, np.ndarray]:
-    """The derived quantities of the current state (one output row per history)."""
+#: the histories written at the field interval (``outputs.field_interval``), not every row
+FIELDS = ("free_surface_elevation", "wall_pressure")
+
+
+def derived_rows(run: TankRun, loads, probe, wprobe) -> dict[str, np.ndarray]:
+    """The per-row tank histories (N rows) from the tank-axes wall loads ``loads`` (N × 6, about
+    the bottom centre), the probe elevations ``probe`` (N × probes) [m] and the wall-probe
+    pressures ``wprobe`` (N × wall probes) [Pa] — the one place they are made, for every solver
+    and every kind of run (tank-only, coupled)."""
+    post = run.post
+    loads = np.asarray(loads, dtype=float).reshape(-1, 6)
+    on_vessel = rsp.load_on_vessel(
+        loads.T, run.model.position, post.hydrostatic_load, about=run.load_point
+    ).T
+    rows = {
+        "probe_elevation": np.asarray(probe, dtype=float).reshape(len(loads), -1),
+        "base_shear": loads[:, :2],
+        "overturning_moment": loads[:, 3:5],
+        "wall_loads": loads,
+        "load_on_vessel": on_vessel,
+    }
+    if len(post.wall_probe_xyz):
+        wp = np.asarray(wprobe, dtype=float).reshape(len(loads), -1)
+        rows["wall_probe_pressure"] = wp
+        rows["wall_probe_pressure_total"] = wp + post.wall_probe_hydrostatic
+    return rows
+
+
+def field_rows(run: TankRun, kept: list) -> dict[str, np.ndarray]:
+    """The free-surface elevation and the wall-pressure section (N × points) of N kept states
+    (per component: a :class:`History` of the modal amplitudes, or the pressures N × n_dofs of the
+    direct solver) — BLAS-3 products with the projected (modal) or sparse (direct) operators."""
+    out = {}
+    for name, key in (("fs", "free_surface_elevation"), ("wall", "wall_pressure")):
+        total = None
+        for ci, h in enumerate(kept):
+            if run.solver == "modal":
+                v = run.projections[ci][name].apply(h.eta, h.q)
+            else:
+                ops = run.post.fs_ops if name == "fs" else run.post.wall_ops
+                v = (ops[ci] @ np.asarray(h).T).T
+            total = v if total is None else total + v
+        out[key] = total
+    return out
+
+
+def outputs(run: TankRun, disp: np.ndarray, fields: bool = True) -> dict[str, np.ndarray]:
+    """The derived quantities of the current state (one output row per history; the fields
+    too unless ``fields`` is False)."""
     if run.solver == "modal":
         hists = [History(s.eta[None], s.a[None], s.q[None]) for s in run.states]
-        rows = _modal_rows(run, hists, np.asarray(disp, dtype=float)[None])
+        rows = _modal_rows(run, hists, np.asarray(disp, dtype=float)[None], fields)
         if run.particles is not None:
             rows["probe_particle_velocity"] = run.particles["vel"][None].copy()
             rows["probe_particle_displacement"] = run.particles["disp"][None].copy()
         return {k: v[0] for k, v in rows.items()}
     ps = [s.p for s in run.states]
     post = run.post
-    loads = rsp.wall_loads(post, ps)
-    extra = {}
+    wp = rsp.apply(post.wall_probe_ops, ps) if len(post.wall_probe_xyz) else None
+    rows = derived_rows(run, rsp.wall_loads(post, ps), rsp.apply(post.probe_ops, ps), wp)
+    rows = {k: v[0] for k, v in rows.items()}
+    if fields:
+        rows.update({k: v[0] for k, v in field_rows(run, [p[None] for p in ps]).items()})
+    rows["motion"] = np.asarray(disp, dtype=float)
     if run.particles is not None:
-        extra = {
-            "probe_particle_velocity": run.particles["vel"].copy(),
-            "probe_particle_displacement": run.particles["disp"].copy(),
-        }
-    if len(post.wall_probe_xyz):
-        wp = rsp.apply(post.wall_probe_ops, ps)
-        extra["wall_probe_pressure"] = wp
-        extra["wall_probe_pressure_total"] = wp + post.wall_probe_hydrostatic
-    return {
-        "free_surface_elevation": rsp.apply(post.fs_ops, ps),
-        "probe_elevation": rsp.apply(post.probe_ops, ps),
-        "wall_pressure": rsp.apply(post.wall_ops, ps),
-        "base_shear": rsp.base_shear(loads),
-        "overturning_moment": rsp.overturning_moment(loads),
-        "wall_loads": loads,
-        "load_on_vessel": rsp.load_on_vessel(
-            loads, run.model.position, post.hydrostatic_load, about=run.load_point
-        ),
-        "motion": np.asarray(disp, dtype=float),
-        **extra,
-    }
+        rows["probe_particle_velocity"] = run.particles["vel"].copy()
+        rows["probe_particle_displacement"] = run.particles["disp"].copy()
+    return rows
 
 
-def _modal_rows(run: TankRun, hists: list[History], disp: np.ndarray) -> dict[str, np.ndarray]:
-    """The derived quantities (N rows each) of modal histories over N steps (BLAS-3 products of
-    the projected operators with the amplitude histories; particle kinematics excluded)."""
+def _modal_rows(
+    run: TankRun, hists: list[History], disp: np.ndarray, fields: bool = True
+) -> dict[str, np.ndarray]:
+    """The derived quantities (N rows each) of modal histories over N rows (BLAS-3 products of
+    the projected operators with the amplitude histories; particle kinematics excluded; the
+    fields unless ``fields`` is False)."""
 
     def total(name):
         out = None
@@ -302,25 +359,12 @@ def _modal_rows(run: TankRun, hists: list[History], disp: np.ndarray) -> dict[st
             out = v if out is None else out + v
         return out
 
-    loads = total("load")  # N × 6
-    on_vessel = rsp.load_on_vessel(
-        loads.T, run.model.position, run.post.hydrostatic_load, about=run.load_point
-    ).T
-    out = {
-        "free_surface_elevation": total("fs"),
-        "probe_elevation": total("probe"),
-        "wall_pressure": total("wall"),
-        "base_shear": loads[:, :2],
-        "overturning_moment": loads[:, 3:5],
-        "wall_loads": loads,
-        "load_on_vessel": on_vessel,
-        "motion": disp,
-    }
-    if len(run.post.wall_probe_xyz):
-        wp = total("wprobe")
-        out["wall_probe_pressure"] = wp
-        out["wall_probe_pressure_total"] = wp + run.post.wall_probe_hydrostatic
-    return out
+    wp = total("wprobe") if len(run.post.wall_probe_xyz) else None
+    rows = derived_rows(run, total("load"), total("probe"), wp)
+    if fields:
+        rows.update(field_rows(run, hists))
+    rows["motion"] = disp
+    return rows
 
 
 def _cumulative_trapezoid(y0, y, integral0, dt: float) -> np.ndarray:
@@ -331,16 +375,21 @@ def _cumulative_trapezoid(y0, y, integral0, dt: float) -> np.ndarray:
     return np.cumsum(np.concatenate([integral0[None], inc]), axis=0)[1:]
 
 
-def _advance_modal(run: TankRun, q: np.ndarray, disp: np.ndarray, dt: float, keep: np.ndarray):
-    """Advance a modal run over the steps of ``q`` (N × 6, tank axes); rows at ``keep``."""
+def _advance_modal(run: TankRun, q, disp, dt: float, keep, fkeep=None):
+    """Advance a modal run over the steps of ``q`` (N × 6, tank axes); the output rows at the
+    steps ``keep`` only (the projections cost what is written), the fields in them too
+    (``fkeep`` None) or apart at the steps ``fkeep`` (``rows["_fields"]``)."""
     hists = []
     for i, (st, c) in enumerate(zip(run.steppers, run.comps, strict=True)):
         run.states[i], h = st.advance(run.states[i], q @ c.S.T)
         hists.append(h)
-    rows = _modal_rows(run, hists, disp)
-    rows = {k: v[keep] for k, v in rows.items()}
+    sub = [History(h.eta[keep], h.a[keep], h.q[keep]) for h in hists]
+    rows = _modal_rows(run, sub, disp[keep], fields=fkeep is None)
+    if fkeep is not None:
+        rows["_fields"] = field_rows(run, [History(h.eta[fkeep], h.a[fkeep], h.q[fkeep])
+                                           for h in hists])  # fmt: skip
     pt = run.particles
-    if pt is not None:
+    if pt is not None:  # integrated over every step, kept at the output steps
         P, h = run.projections[0], hists[0]
         acc = _particle_acc(
             pt["ops"], P["gx"].apply(h.eta), P["gy"].apply(h.eta), P["pp"].apply(h.a), q
@@ -353,11 +402,15 @@ def _advance_modal(run: TankRun, q: np.ndarray, disp: np.ndarray, dt: float, kee
     return rows
 
 
-def _advance_direct(run: TankRun, q: np.ndarray, disp: np.ndarray, dt: float, keep: np.ndarray):
-    """Advance a direct run step by step (one substitution each); rows at ``keep``."""
-    rows = []
+def _advance_direct(run: TankRun, q, disp, dt: float, keep, fkeep=None):
+    """Advance a direct run step by step (one substitution each); rows at ``keep`` (the fields
+    in them, or apart at ``fkeep``: ``rows["_fields"]``)."""
+    rows, fstates = [], []
     want = np.zeros(len(q), dtype=bool)
     want[keep] = True
+    fwant = np.zeros(len(q), dtype=bool)
+    if fkeep is not None:
+        fwant[fkeep] = True
     for j in range(len(q)):
         run.states = [
             nm.step(st, c.fe.B @ (c.S @ q[j]))
@@ -366,8 +419,17 @@ def _advance_direct(run: TankRun, q: np.ndarray, disp: np.ndarray, dt: float, ke
         if run.particles is not None:
             _advance_particles(run, q[j], dt)
         if want[j]:
-            rows.append(outputs(run, disp[j]))
-    return {k: np.array([r[k] for r in rows]) for k in rows[0]} if rows else None
+            rows.append(outputs(run, disp[j], fields=fkeep is None))
+        if fwant[j]:
+            fstates.append([s.p for s in run.states])
+    if not rows:
+        return None
+    out = {k: np.array([r[k] for r in rows]) for k in rows[0]}
+    if fkeep is not None:
+        per_comp = [np.array([f[ci] for f in fstates]).reshape(len(fstates), -1)
+                    for ci in range(len(run.states))]  # fmt: skip
+        out["_fields"] = field_rows(run, per_comp)
+    return out
 
 
 def simulate(
@@ -379,6 +441,8 @@ def simulate(
     progress: Callable | None = None,
     chunk: int = 256,
     sample_block: int = 512,
+    field_every: int | None = None,
+    field_sink: Callable | None = None,
 ) -> dict | None:
     """Integrate ``runs`` (from :func:`prepare`, same ``dt``) over ``duration`` [s].
 
@@ -386,9 +450,13 @@ def simulate(
     ``chunk`` rows (the last one shorter): ``t`` (n,) and ``rows[tank][history]`` (n × …).
     Without a sink the whole history is returned as ``{"time": t, tank: {history: array}}``
     (tests, short runs). ``progress(step, n_steps)`` is called every ``sample_block`` steps and at
-    the end (it may raise to abort the run). Modal runs compute their outputs for every step of a
-    block (one matrix product) and keep the output steps, so the rows do not depend on k.
-    """
+    the end (it may raise to abort the run). Only the output rows are projected (modal: one
+    matrix product per block over the kept rows).
+
+    ``field_every`` (an int): the fields (:data:`FIELDS`) every ``field_every``-th output row,
+    apart from the rows: ``field_sink(t_f, {tank: {field: (n_f × …)}})``, or without a sink in
+    the returned ``{tank: {"field_time": t_f, field: …}}``; None: the fields are rows like the
+    others."""
     n_steps = int(round(duration / dt))
     if abs(n_steps * dt - duration) > 1e-9 * max(duration, 1.0):
         n_steps = int(math.floor(duration / dt + 1e-9))
@@ -429,27 +497,53 @@ def simulate(
         }
         pending["n"] = len(tt) - n_out
 
-    row0 = {}
+    apart = field_every is not None
+    fields_out: dict = {r.model.name: {} for r in runs}
+
+    def emit_fields(t_f, fields):
+        if not len(t_f):
+            return
+        if field_sink is not None:
+            field_sink(t_f, fields)
+            return
+        for name, fl in fields.items():
+            dest = fields_out[name]
+            dest.setdefault("field_time", []).append(t_f)
+            for k, v in fl.items():
+                dest.setdefault(k, []).append(v)
+
+    row0, f0 = {}, {}
     for r in runs:
         d0 = r.motion.sample(np.array([0.0])).disp[0]
-        row0[r.model.name] = {k: np.asarray(v)[None] for k, v in outputs(r, d0).items()}
+        o = outputs(r, d0)
+        row0[r.model.name] = {k: np.asarray(v)[None] for k, v in o.items()
+                              if not (apart and k in FIELDS)}  # fmt: skip
+        f0[r.model.name] = {k: np.asarray(o[k])[None] for k in FIELDS}
     push(np.array([0.0]), row0)
+    if apart:
+        emit_fields(np.array([0.0]), f0)
+    field_stride = int(output_every) * int(field_every or 1)
     step = 0
     while step < n_steps:
         k1 = min(step + sample_block, n_steps)
         idx = np.arange(step + 1, k1 + 1)
         keep = np.nonzero(idx % output_every == 0)[0]
+        fkeep = np.nonzero(idx % field_stride == 0)[0] if apart else None
         times = idx * dt
-        block = {}
+        block, fblock = {}, {}
         for r in runs:
             kin = r.motion.sample(times)
             q = rsp.rigid_to_q(kin.disp, kin.acc, r.model.position, r.comps[0].fe.g)
             adv = _advance_modal if r.solver == "modal" else _advance_direct
-            rows = adv(r, q, kin.disp, dt, keep)
+            rows = adv(r, q, kin.disp, dt, keep, fkeep)
             if rows is not None:
+                if apart:
+                    fblock[r.model.name] = rows.pop("_fields")
                 block[r.model.name] = rows
         if len(keep):
             push(idx[keep] * dt, block)
+        if apart and len(fkeep):
+            emit_fields(idx[fkeep] * dt, fblock)
         step = k1
         if progress is not None:
             progress(step, n_steps)
@@ -458,7 +552,9 @@ def simulate(
         return None
     out = {"time": np.concatenate(collected["time"])}
     for r in runs:
-        out[r.model.name] = {k: np.concatenate(v) for k, v in collected[r.model.name].items()}
+        name = r.model.name
+        out[name] = {k: np.concatenate(v) for k, v in collected[name].items()}
+        out[name].update({k: np.concatenate(v) for k, v in fields_out[name].items()})
     return out
 
 
@@ -497,36 +593,56 @@ def mode_elevation(model: TankModel, n: int, amplitude: float, where: str = "ini
     return {key: amplitude * np.asarray(md.surface, dtype=float)}
 
 
-def case_runs(case, dt: float | None = None) -> list[TankRun]:
-    """Build, factorize and start every tank of ``case`` that has a ``motion:`` or an
-    ``initial:`` section (the latter alone: free decay, no motion)."""
+def case_runs(
+    case, dt: float | None = None, base_dir=None, *, vessel: bool = False
+) -> list[TankRun]:
+    """Build, assemble, condense and start the tanks of ``case`` — the one builder of the tanks
+    of every run. Tank-only runs (``vessel`` False): the tanks with a ``motion:`` or an
+    ``initial:`` section (the latter alone: free decay, no motion). Runs with a vessel: every
+    tank, held still in its own frame (the ship moves it), a ``motion:`` refused.
+
+    Each tank gets its solver (``tanks[i].solver``), sloshing damping (``tanks[i].damping``,
+    modal solver only) and reduced model (``tanks[i].modes``, modal solver only). Raises
+    :class:`SloshInputError` with the case path of what does not apply."""
     from slosh_cli.mesh.estimate import check_case
     from slosh_cli.tank.model import build_tank
     from slosh_cli.tank.motion import motion_of
 
-    check_case(case)  # sizes, memory, initial.mode and output size: exit 2 before allocating
-    base = case._source_path.parent if case._source_path is not None else None
+    if not vessel:
+        check_case(case)  # sizes, memory, initial.mode, output size: exit 2 before allocating
+    if base_dir is None:
+        base_dir = case.base_dir
     dt = case.simulation.dt if dt is None else dt
     runs = []
     for i, tank in enumerate(case.tanks):
-        init = getattr(tank, "initial", None)
-        if tank.motion is None and init is None:
+        init = tank.initial
+        if vessel and tank.motion is not None:
+            raise SloshInputError(
+                f"tanks[{i}].motion: a tank of a case with a vessel moves with the ship; "
+                "'motion:' is for tank-only runs (remove it, or remove the vessel)"
+            )
+        if not vessel and tank.motion is None and init is None:
             continue
         if tank.motion is None:
             motion = Still()
         else:
-            motion = motion_of(tank.motion, base, f"tanks[{i}].motion")
-        harmonics = (0, 1)
-        if init is not None:
-            harmonics = tuple(range(max(2, init.mode + 1)))
+            motion = motion_of(tank.motion, base_dir, f"tanks[{i}].motion")
+        harmonics = (0, 1) if init is None else tuple(range(max(2, init.mode + 1)))
         model = build_tank(tank, harmonics=harmonics)
+        try:
+            solver = choose_solver(model, tank.solver)
+        except SloshInputError as exc:
+            raise SloshInputError(f"tanks[{i}].solver: {exc}") from exc
+        for key, value in (("damping", tank.damping > 0), ("modes", tank.modes is not None)):
+            if value and solver != "modal":
+                what = "sloshing damping" if key == "damping" else "a reduced model"
+                raise SloshInputError(
+                    f"tanks[{i}].{key}: {what} needs the modal solver, but tank {tank.name!r} "
+                    "is solved directly (compressible liquid or a full tank)"
+                )
         zeta0 = None
         if init is not None:
             zeta0 = mode_elevation(model, init.mode, init.amplitude, f"tanks[{i}].initial")
-        try:
-            choose_solver(model, tank.solver)
-        except SloshInputError as exc:
-            raise SloshInputError(f"tanks[{i}].solver: {exc}") from exc
         try:
             run = prepare(
                 model,
@@ -537,18 +653,67 @@ def case_runs(case, dt: float | None = None) -> list[TankRun]:
                 solver=tank.solver,
                 wall_probes=case.outputs.wall_probes,
                 load_point=tank.load_point,
+                damping=tank.damping,
+                modes=tank.modes,
             )
         except SloshInputError as exc:
             where = "outputs.wall_probes" if "wall probe" in str(exc) else "outputs.probes"
             raise SloshInputError(f"{where} (tank {tank.name!r}): {exc}") from exc
+        if vessel:
+            run.particles = None  # particle kinematics: tank-only runs
         runs.append(run)
-    if not runs:
+    if not runs and not vessel:
         raise SloshInputError(
             "no tank of the case has a 'motion:' or an 'initial:' section; `slosh run` of a case "
             "needs prescribed tank motion (tanks[i].motion) or an initial free surface "
             "(tanks[i].initial) — vessel-coupled runs are another command's job"
         )
     return runs
+
+
+#: default interval [s] of the field rows (free surface, wall section) of a run with a vessel
+FIELD_INTERVAL = 0.5
+
+
+def field_every_rows(case, vessel: bool = False) -> int:
+    """Output rows between two rows of the fields: ``outputs.field_interval`` [s] over the output
+    interval, at least 1; default every output row in tank-only runs, :data:`FIELD_INTERVAL` in
+    runs with a vessel."""
+    sim = case.simulation
+    interval = case.outputs.field_interval
+    if interval is None:
+        if not vessel:
+            return 1
+        interval = FIELD_INTERVAL
+    return max(1, int(round(interval / (sim.dt * sim.output_every))))
+
+
+def write_tank_statics(w, r: TankRun) -> None:
+    """Coordinates, hydrostatic fields and attributes of the group ``/tanks/<name>`` of one tank
+    (every kind of run)."""
+    grp = f"tanks/{r.model.name}"
+    post = r.post
+    w.add_static(f"{grp}/free_surface_xy", post.fs_xy, "m", "free-surface points (x, y), tank axes")
+    w.add_static(f"{grp}/probe_xy", post.probe_xy, "m", "free-surface probes (x, y), tank axes")
+    w.add_static(f"{grp}/wall_xyz", post.wall_xyz, "m", "wall-pressure points, tank axes")
+    if len(post.wall_probe_xyz):
+        w.add_static(
+            f"{grp}/wall_probe_xyz", post.wall_probe_xyz, "m", "wall probes (x, y, z), tank axes"
+        )
+    w.add_static(
+        f"{grp}/wall_pressure_hydrostatic",
+        post.wall_hydrostatic,
+        "Pa",
+        "upright hydrostatic pressure rho g (h - z) at wall_xyz",
+    )
+    g = w.file[grp]
+    g.attrs["mass_kg"] = r.model.mass
+    g.attrs["depth_m"] = r.model.properties.depth
+    g.attrs["position_m"] = np.asarray(r.model.position)
+    g.attrs["density_kg_m3"] = r.model.density
+    g.attrs["load_point_m"] = np.asarray(r.load_point, dtype=float)
+    g.attrs["solver"] = r.solver
+    g.attrs["modes"] = int(sum(st.model.n_modes for st in r.steppers)) if r.solver == "modal" else 0
 
 
 def run_case(
@@ -560,7 +725,8 @@ def run_case(
 ):
     """Run a tank-only case and write its HDF5 file at ``out_path`` (atomically; an interrupted
     run leaves ``<case>.incomplete.h5``). ``runs``: already prepared tanks (:func:`case_runs`).
-    Returns the path."""
+    The fields go on the rows' ``time`` (``outputs.field_interval`` unset) or on their own
+    ``tanks/<name>/field_time``. Returns the path."""
     from pathlib import Path
 
     from slosh_cli.config.checks import check_case
@@ -570,48 +736,29 @@ def run_case(
     sim = case.simulation
     warnings = check_case(case)  # refusals (SloshInputError) before any set-up
     runs = case_runs(case) if runs is None else runs
+    fe_rows = field_every_rows(case)
+    apart = fe_rows > 1 or case.outputs.field_interval is not None
     with ResultWriter(out_path, case, flush_every=flush_every) as w:
         for msg in warnings:
             w.warn(msg)
         for r in runs:
-            grp = f"tanks/{r.model.name}"
-            post = r.post
-            w.add_static(
-                f"{grp}/free_surface_xy", post.fs_xy, "m", "free-surface points (x, y), tank axes"
-            )
-            w.add_static(
-                f"{grp}/probe_xy", post.probe_xy, "m", "free-surface probes (x, y), tank axes"
-            )
-            w.add_static(f"{grp}/wall_xyz", post.wall_xyz, "m", "wall-pressure points, tank axes")
-            if len(post.wall_probe_xyz):
-                w.add_static(
-                    f"{grp}/wall_probe_xyz",
-                    post.wall_probe_xyz,
-                    "m",
-                    "wall probes (x, y, z), tank axes",
-                )
-            w.add_static(
-                f"{grp}/wall_pressure_hydrostatic",
-                post.wall_hydrostatic,
-                "Pa",
-                "upright hydrostatic pressure rho g (h - z) at wall_xyz",
-            )
-            g = w.file[grp]
-            g.attrs["mass_kg"] = r.model.mass
-            g.attrs["depth_m"] = r.model.properties.depth
-            g.attrs["position_m"] = np.asarray(r.model.position)
-            g.attrs["density_kg_m3"] = r.model.density
-            g.attrs["load_point_m"] = np.asarray(r.load_point, dtype=float)
+            write_tank_statics(w, r)
             row = outputs(r, np.zeros(6))
             for k in row:
+                if apart and k in FIELDS:
+                    continue
                 units, long_name = HISTORIES[k]
-                w.create(f"{grp}/{k}", np.shape(row[k]), units, long_name)
+                w.create(f"tanks/{r.model.name}/{k}", np.shape(row[k]), units, long_name)
 
         def sink(t, block):
             w.append(
                 t,
                 {f"tanks/{name}/{k}": v for name, hist in block.items() for k, v in hist.items()},
             )
+
+        def field_sink(t_f, fields):
+            for name, fl in fields.items():
+                w.extend_field(f"tanks/{name}", t_f, fl)
 
         simulate(
             runs,
@@ -621,5 +768,7 @@ def run_case(
             sink=sink,
             progress=progress,
             chunk=min(flush_every, 256),
+            field_every=fe_rows if apart else None,
+            field_sink=field_sink if apart else None,
         )
     return out_path

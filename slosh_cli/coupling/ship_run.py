@@ -161,8 +161,8 @@ def run_ship_case(
     kind = run_kind(case)
     if kind not in ("vessel", "dp"):
         raise SloshInputError("run_ship_case runs a vessel case (no tanks)")
-    if base_dir is None and case._source_path is not None:
-        base_dir = case._source_path.parent
+    if base_dir is None:
+        base_dir = case.base_dir
     warnings = check_case(case, base_dir)  # refusals (SloshInputError) before the run
     out_path = Path(out_path)
     n_steps = _n_steps(case)

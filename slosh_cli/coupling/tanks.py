@@ -32,37 +32,35 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from slosh_cli.coupling.modal import History
 from slosh_cli.coupling.newmark import BETA, GAMMA, Newmark
-from slosh_cli.tank import response as rsp
+from slosh_cli.coupling.prescribed import derived_rows, field_rows
 from slosh_cli.tank.interface import load_map, motion_maps
 
 _HALF = GAMMA  # γ = 1/2 (the η̇ predictor and corrector weights)
 
 
 class _Modal:
-    """One modal component inside the kernel (module docstring). States (n_m × n_col)."""
+    """One modal component inside the kernel (module docstring), stepped by its
+    :class:`~slosh_cli.coupling.modal.ModalNewmark` (``predict``, ``correct``). States
+    (n_m × n_col)."""
 
     kind = "modal"
 
-    def __init__(self, stepper, proj, S_c, dt, zeta):
+    def __init__(self, stepper, proj, S_c):
         mm = stepper.model
+        self.st = stepper
         self.mm = mm
         self.S_c = S_c
-        lam = mm.omega2
-        om = np.sqrt(np.maximum(lam, 0.0))
-        z = np.where(mm.zero, 0.0, float(zeta))
-        b = BETA * dt * dt
-        self.dt, self.b, self.c1 = dt, b, (0.5 - BETA) * dt * dt
-        self.lam = lam
-        self.two_zw = 2.0 * z * om
-        self.D = 1.0 / (1.0 + z * om * dt + b * lam)
+        b, D, lam = stepper.b, stepper.D, stepper.lam
+        self.lam, self.two_zw, self.D = lam, stepper.two_zw, D
         P = proj["load"]
         Ce = P.eta
         Cq = P.q if P.q is not None else np.zeros((6, 6))
         self.Ce, self.Cq = Ce, Cq
-        self.W0 = Ce * (1.0 - b * self.D * lam)[None, :]
-        self.W1 = Ce * (-b * self.D * self.two_zw)[None, :]
-        self.Mq = (Ce * (b * self.D)[None, :]) @ mm.gamma @ S_c + Cq @ S_c
+        self.W0 = Ce * (1.0 - b * D * lam)[None, :]
+        self.W1 = Ce * (-b * D * self.two_zw)[None, :]
+        self.Mq = (Ce * (b * D)[None, :]) @ mm.gamma @ S_c + Cq @ S_c
         self.Mq0 = Cq @ S_c  # instantaneous: F = C_η η + C_q q_c
 
     def start(self, state, ncol):
@@ -83,19 +81,16 @@ class _Modal:
         self.a[:, col] = self.mm.gamma @ qc - self.lam * self.eta[:, col]
 
     def predict(self, col):
-        e, v, a = self.eta[:, col], self.v[:, col], self.a[:, col]
-        es = e + self.dt * v + self.c1 * a
-        vs = v + _HALF * self.dt * a
+        es, vs = self.st.predict(self.eta[:, col], self.v[:, col], self.a[:, col])
         self._pred[col] = (es, vs)
         return self.W0 @ es + self.W1 @ vs
 
     def correct(self, col, q_t):
         qc = self.S_c @ q_t
         es, vs = self._pred.pop(col)
-        a1 = self.D * (self.mm.gamma @ qc - self.lam * es - self.two_zw * vs)
-        self.eta[:, col] = es + self.b * a1
-        self.v[:, col] = vs + _HALF * self.dt * a1
-        self.a[:, col] = a1
+        self.eta[:, col], self.v[:, col], self.a[:, col] = self.st.correct(
+            es, vs, self.mm.gamma @ qc
+        )
         self.q[:, col] = qc
 
 
@@ -182,17 +177,16 @@ class TankSet:
     """The tanks of a coupled (or uncoupled) run as the kernel's closure (module docstring).
 
     ``runs``: started :class:`slosh_cli.coupling.prescribed.TankRun` (built at rest, their
-    motion unused); ``dt`` [s]; ``g`` [m/s²]; ``damping``: ζ per run (modal solver only);
+    motion unused; the sloshing damping is their modal steppers'); ``dt`` [s]; ``g`` [m/s²];
     ``feedback``: False for the uncoupled comparison (the tanks follow the ship, nothing comes
     back). After :meth:`prepare`: ``M_a`` (6 × 6), ``M_x`` (6 × n) the Newmark-step load
     sensitivities (body axes about CO), ``M_a0``, ``M_x0`` the instantaneous ones."""
 
-    def __init__(self, runs, dt: float, g: float, damping=None, feedback: bool = True):
+    def __init__(self, runs, dt: float, g: float, feedback: bool = True):
         self.runs = runs
         self.dt = float(dt)
         self.g = float(g)
         self.feedback = bool(feedback)
-        self.damping = list(damping) if damping is not None else [0.0] * len(runs)
         #: output rows between rows of the fields (free surface, wall section)
         self.field_every = 1
         #: keep the modal states of every output row (:func:`slosh_cli.coupling.energy`)
@@ -207,13 +201,13 @@ class TankSet:
         self.M_a0 = np.zeros((6, 6))
         self.M_x0 = np.zeros((6, n))
         self.parts = []  # per run: (T_b, S_a, S_x, [components])
-        for r, zeta in zip(self.runs, self.damping, strict=True):
+        for r in self.runs:
             S_a, S_x = motion_maps(r.model.position, self.g, n)
             T_b = load_map(r.model.position)
             comps = []
             for ci, (c, st) in enumerate(zip(r.comps, r.steppers, strict=True)):
                 if r.solver == "modal":
-                    comps.append(_Modal(st, r.projections[ci], c.S, self.dt, zeta))
+                    comps.append(_Modal(st, r.projections[ci], c.S))
                 else:
                     comps.append(_Direct(st, c, r.post.load_ops[ci], self.dt))
             for k in comps:
@@ -311,9 +305,12 @@ class TankSet:
         for r, buf in zip(self.runs, self.buffers, strict=True):
             loads = np.array(buf["loads"]).reshape(-1, 6)
             probes = np.array(buf["probes"]).reshape(len(loads), -1)
-            rows = _rows_from_loads(r, loads, probes)
+            npf = len(r.post.probe_xy)
+            rows = derived_rows(r, loads, probes[:, :npf], probes[:, npf:])
             fr = np.asarray(buf["field_rows"], dtype=np.int64)
-            field = _fields(r, buf["field"], len(fr))
+            field = field_rows(
+                r, [_stacked(r, ci, c, len(fr)) for ci, c in enumerate(buf["field"])]
+            )
             st = [{"eta": np.array([a for a, _ in c]), "v": np.array([b for _, b in c])}
                   for c in buf["states"]]  # fmt: skip
             out.append({"rows": rows, "field_rows": fr, "field": field, "states": st})
@@ -428,42 +425,13 @@ class TankSet:
                 o += n
 
 
-def _rows_from_loads(run, loads: np.ndarray, probes: np.ndarray) -> dict[str, np.ndarray]:
-    """The per-row tank histories of :mod:`slosh_cli.coupling.prescribed` from the tank-axes
-    wall loads (N × 6, about the bottom centre) and the probe values (N × (free-surface probes
-    + wall probes), ζ [m] and p [Pa])."""
-    post = run.post
-    npf = len(post.probe_xy)
-    on_vessel = rsp.load_on_vessel(loads.T, run.model.position, post.hydrostatic_load,
-                                   about=run.load_point).T  # fmt: skip
-    rows = {"probe_elevation": probes[:, :npf], "base_shear": loads[:, :2],
-            "overturning_moment": loads[:, 3:5], "wall_loads": loads,
-            "load_on_vessel": on_vessel}  # fmt: skip
-    if len(post.wall_probe_xyz):
-        wp = probes[:, npf:]
-        rows["wall_probe_pressure"] = wp
-        rows["wall_probe_pressure_total"] = wp + post.wall_probe_hydrostatic
-    return rows
-
-
-def _fields(run, kept: list, nf: int) -> dict[str, np.ndarray]:
-    """The free-surface elevation and wall-pressure section (N_f × points) of the kept field
-    states (per component: (η, q_c) rows for modal, p rows for direct) — BLAS-3 products of the
-    projected operators (modal) or the sparse operators (direct) with the stacked states."""
-    if nf == 0:
-        return {"free_surface_elevation": np.zeros((0, len(run.post.fs_xy))),
-                "wall_pressure": np.zeros((0, len(run.post.wall_xyz)))}  # fmt: skip
-    out = {}
-    for name, key in (("fs", "free_surface_elevation"), ("wall", "wall_pressure")):
-        total = None
-        for ci, rows in enumerate(kept):
-            if run.solver == "modal":
-                E = np.array([e for e, _ in rows])
-                Q = np.array([q for _, q in rows])
-                v = run.projections[ci][name].apply(E, Q)
-            else:
-                ops = run.post.fs_ops if name == "fs" else run.post.wall_ops
-                v = (ops[ci] @ np.array(rows).T).T
-            total = v if total is None else total + v
-        out[key] = total
-    return out
+def _stacked(run, ci: int, rows: list, nf: int):
+    """The kept field states of component ``ci`` as the input of
+    :func:`~slosh_cli.coupling.prescribed.field_rows`: a :class:`History` of the (η, q_c) rows
+    (modal) or the pressure rows (direct), N_f of them."""
+    if run.solver != "modal":
+        return np.array(rows).reshape(nf, run.comps[ci].fe.n)
+    n = run.steppers[ci].model.n_modes
+    E = np.array([e for e, _ in rows]).reshape(nf, n)
+    Q = np.array([q for _, q in rows]).reshape(nf, 6)
+    return History(E, E, Q)

@@ -166,7 +166,7 @@ class ResultWriter:
         f.attrs["frames"] = FRAMES
         f.attrs["warnings"] = _strings(self.warnings)
         if self.case is not None:
-            f.attrs["case_yaml"] = self.case._source_text or ""
+            f.attrs["case_yaml"] = self.case.source_text or ""
             f.attrs["resolved_case"] = resolved_case_json(self.case)
             f.attrs["seed"] = int(self.case.simulation.seed)
             f.attrs["case_name"] = self.case.name

@@ -50,7 +50,7 @@ def write_rao(res, path, case) -> Path:
             f.attrs["version"] = __version__
             f.attrs["run_kind"] = "rao"
             f.attrs["status"] = "complete"
-            f.attrs["case_yaml"] = case._source_text or ""
+            f.attrs["case_yaml"] = case.source_text or ""
             f.attrs["resolved_case"] = resolved_case_json(case)
             f.attrs["case_name"] = case.name
             f.attrs["phase_convention"] = "exp(+i omega t); unit wave amplitude at CO"

@@ -108,8 +108,9 @@ def _tank_rows(name: str, g: h5py.Group, t: np.ndarray) -> list[Row]:
                 )
     if "free_surface_elevation" in g:
         d = g["free_surface_elevation"]
+        tf = g["field_time"][()] if "field_time" in g else t  # fields at their own interval
         if d.shape[0] and d.ndim == 2 and d.shape[1]:
-            peak, when = _peak(d, t, lambda x: _abs(x).max(axis=1, keepdims=True))
+            peak, when = _peak(d, tf, lambda x: _abs(x).max(axis=1, keepdims=True))
             peak, when = float(peak[0]), float(when[0])
             rows.append(Row(subject, "|ζ| on the free surface", peak, when, "m"))
     for key, label, units in (

@@ -69,9 +69,10 @@ def plot_result(result: str | Path, out_dir: str | Path | None = None) -> list[P
             # free-surface snapshots
             xy = g["free_surface_xy"][()]
             fsd = g["free_surface_elevation"]
-            if len(xy) >= 3 and len(t):
-                times = snaps or [float(t[int(np.argmax(np.max(np.abs(fsd[()]), axis=1)))])]
-                idx = [int(np.argmin(np.abs(t - s))) for s in times]
+            tf = g["field_time"][()] if "field_time" in g else t  # fields at their own interval
+            if len(xy) >= 3 and len(tf):
+                times = snaps or [float(tf[int(np.argmax(np.max(np.abs(fsd[()]), axis=1)))])]
+                idx = [int(np.argmin(np.abs(tf - s))) for s in times]
                 fig, axes = plt.subplots(len(idx), 1, figsize=(8, 3.0 * len(idx)), squeeze=False)
                 tri = Triangulation(xy[:, 0], xy[:, 1])
                 for ax, i in zip(axes[:, 0], idx, strict=True):
@@ -82,13 +83,13 @@ def plot_result(result: str | Path, out_dir: str | Path | None = None) -> list[P
                     ax.set(
                         xlabel="x [m]",
                         ylabel="y [m]",
-                        title=f"{title}: surface at t = {t[i]:.2f} s",
+                        title=f"{title}: surface at t = {tf[i]:.2f} s",
                     )
                     ax.set_aspect("equal")
                 written.append(_save(fig, out_dir / f"{tag}_snapshot.png"))
             # wall pressure at the time of its maximum
             wp = g["wall_pressure"]
-            if wp.shape[1] and len(t):
+            if wp.shape[1] and len(tf):
                 hyd = g["wall_pressure_hydrostatic"][()]
                 dyn = wp[()]
                 i = int(np.argmax(np.max(np.abs(dyn), axis=1)))
@@ -106,7 +107,7 @@ def plot_result(result: str | Path, out_dir: str | Path | None = None) -> list[P
                         s=18,
                     )
                     fig.colorbar(sc, ax=ax, label="p [kPa]")
-                    ax.set(xlabel="across [m]", ylabel="z [m]", title=f"{lab}, t = {t[i]:.2f} s")
+                    ax.set(xlabel="across [m]", ylabel="z [m]", title=f"{lab}, t = {tf[i]:.2f} s")
                     ax.set_aspect("equal")
                 fig.suptitle(f"{title}: wall pressure at the time of the maximum")
                 written.append(_save(fig, out_dir / f"{tag}_wall_pressure.png"))

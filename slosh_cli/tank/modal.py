@@ -57,6 +57,7 @@ rad/s²; the rotational columns per rad/s² carry one more m).
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Hashable, Mapping
 from dataclasses import dataclass, field
@@ -98,7 +99,8 @@ class Projection:
 
 @dataclass(frozen=True)
 class ModalModel:
-    """The condensed modal model of one FE model (all n_s modes).
+    """The condensed modal model of one FE model (all n_s modes, or the modes a reduced model
+    keeps with the static residual of the others in the projections' q part: :func:`truncate`).
 
     - ``fs``: the free-surface DOFs (``fe.fs``, the order of the rows of ``phi``);
     - ``omega2`` (n_m,) [rad²/s²] ascending, the zero mode exactly 0; ``zero``: its mask;
@@ -353,6 +355,62 @@ def build_modal(
         harmonic=fe.harmonic,
         ops=projected,
         timings=timings,
+    )
+
+
+def select_modes(mm: ModalModel, count: int | None = None, omega_max: float | None = None):
+    """Indices of the modes a reduced model keeps: the zero (constant) mode, if any, and the
+    ``count`` lowest sloshing modes, or those with ω = √λ ≤ ``omega_max`` [rad/s] (both given:
+    both conditions). None and None: every mode."""
+    idx = np.arange(mm.n_modes)
+    keep = np.ones(mm.n_modes, dtype=bool)
+    if omega_max is not None:
+        keep &= np.sqrt(np.maximum(mm.omega2, 0.0)) <= float(omega_max)
+    if count is not None:
+        if int(count) < 1:
+            raise ValueError(f"a reduced model keeps at least one sloshing mode, not {count}")
+        rank = np.cumsum(~mm.zero) - 1  # position among the sloshing modes (ascending λ)
+        keep &= mm.zero | (rank < int(count))
+    keep |= mm.zero
+    return idx[keep]
+
+
+def truncate(mm: ModalModel, keep) -> ModalModel:
+    """The reduced model on the modes ``keep`` (indices, :func:`select_modes`) with the static
+    residual correction of the others (the static correction of mode superposition, or
+    mode-acceleration method: Hansteen & Bell 1979, Earthquake Eng. Struct. Dyn. 7(5) 405).
+
+    A dropped mode k, far above the frequencies of the forcing, follows it quasi-statically:
+    η_k = f_k / λ_k = Γ_k q / λ_k. Its share of an output C p is then C_η,k Γ_k q / λ_k, linear in
+    q, and is added to the projection's q part:
+
+        C p ≈ C_η,kept η_kept + (C_q + R_C) q,   R_C = Σ_{k dropped} C_η,k Γ_k / λ_k  (n_out × 6).
+
+    At zero frequency (constant q) the reduced model gives every output exactly, whatever the
+    number of modes kept (the static response is Σ_k C_η,k Γ_k q/λ_k + C_q q); with every mode
+    kept, R_C = 0 and the model is the full one. The load on the walls keeps the symmetry of the
+    full model (its C_η is ∝ Γᵀ: R_load ∝ Γ_dᵀ Λ_d⁻¹ Γ_d), so the coupled system stays
+    energy-conserving. The dropped modes' inertia is not lost: the residual is the exact static
+    flexibility of the liquid beyond the kept modes."""
+    keep = np.unique(np.asarray(keep, dtype=np.int64))
+    if keep.size and (keep[0] < 0 or keep[-1] >= mm.n_modes):
+        raise IndexError(f"mode indices out of 0 … {mm.n_modes - 1}")
+    if keep.size == mm.n_modes:
+        return mm
+    drop = np.setdiff1d(np.arange(mm.n_modes), keep)
+    drop = drop[~mm.zero[drop]]  # the zero mode is never forced (Γ = 0): no residual
+    static = mm.gamma[drop] / mm.omega2[drop][:, None]  # (n_dropped × 6): η_k per unit q
+    ops = {}
+    for key, P in mm.ops.items():
+        R = P.eta[:, drop] @ static
+        ops[key] = Projection(np.ascontiguousarray(P.eta[:, keep]), R if P.q is None else P.q + R)
+    return dataclasses.replace(
+        mm,
+        omega2=mm.omega2[keep],
+        phi=np.ascontiguousarray(mm.phi[:, keep]),
+        gamma=mm.gamma[keep],
+        zero=mm.zero[keep],
+        ops=ops,
     )
 
 

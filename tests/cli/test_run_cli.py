@@ -331,3 +331,31 @@ def test_overwrite_replaces_the_plots_and_prints_a_summary(tmp_path, capsys):
     assert main(["run", str(c), "-o", str(out), "--overwrite", "--quiet"]) == 0
     assert not (out / "cli-small_box_probes.png").exists()
     assert (out / "cli-small_box_base_shear.png").exists() and (out / "unrelated.png").exists()
+
+
+def test_fields_at_their_own_interval_and_rows_at_output_every(tmp_path, capsys):
+    """Consistency: ``outputs.field_interval`` writes the free surface and the wall section at
+    their interval (``tanks/<name>/field_time``) with the values of the run that writes them
+    every row, and ``output_every`` keeps the rows of the every-step run at its times (only
+    the written rows are projected)."""
+    c = case(tmp_path, "{type: harmonic, dof: sway, amplitude: 0.01, period: 1.3}")
+    base = c.read_text()
+    ref = tmp_path / "ref"
+    assert main(["run", str(c), "-o", str(ref), "--quiet"]) == 0
+    c.write_text(base.replace("snapshots: [0.3]}", "snapshots: [0.3], field_interval: 0.1}")
+                 .replace("dt: 0.01}", "dt: 0.01, output_every: 2}"))  # fmt: skip
+    out = tmp_path / "out"
+    assert main(["run", str(c), "-o", str(out), "--quiet"]) == 0
+    with h5py.File(ref / "cli-small.h5") as a, h5py.File(out / "cli-small.h5") as b:
+        ta, tb, tf = a["time"][()], b["time"][()], b["tanks/box/field_time"][()]
+        np.testing.assert_allclose(tb, ta[::2], atol=1e-12)
+        np.testing.assert_allclose(tf, ta[::10], atol=1e-12)
+        for k in ("probe_elevation", "base_shear", "overturning_moment", "load_on_vessel"):
+            np.testing.assert_allclose(b[f"tanks/box/{k}"][()], a[f"tanks/box/{k}"][::2],
+                                       rtol=1e-12, atol=1e-12)  # fmt: skip
+        for k in ("free_surface_elevation", "wall_pressure"):
+            fa = a[f"tanks/box/{k}"][::10]
+            assert np.abs(fa).max() > 0
+            np.testing.assert_allclose(b[f"tanks/box/{k}"][()], fa, rtol=1e-12,
+                                       atol=1e-12 * np.abs(fa).max())  # fmt: skip
+    assert (out / "cli-small_box_snapshot.png").exists()

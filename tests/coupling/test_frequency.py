@@ -189,3 +189,59 @@ tanks:
                    "width: 1, height: 1}}\n")  # fmt: skip
     assert main(["rao", str(bad), "-o", str(tmp_path / "o")]) == 2
     assert "needs a 'vessel:'" in capsys.readouterr().err
+
+
+def _mechanical_rect(W, h, m_l, omega, count=400):
+    """Sway added mass of a rectangular tank, the equivalent mechanical model with every mode
+    (Graham & Rodriguez 1952; Ibrahim 2005 §6.2): A(ω) = m0 + Σ m_n ω_n²/(ω_n² − ω²)."""
+    n = np.arange(1, count + 1)
+    k = (2 * n - 1) * np.pi / W
+    m_n = m_l * 8 * np.tanh(k * h) / ((2 * n - 1) ** 3 * np.pi**3 * h / W)
+    w2 = G * k * np.tanh(k * h)
+    return m_l - m_n.sum() + np.sum(m_n * w2 / (w2 - omega**2)), m_n, np.sqrt(w2)
+
+
+@pytest.mark.parametrize("modes", [1, "band"], ids=["modes=1", "omega_max"])
+def test_reduced_tank_model_keeps_the_whole_mass_and_the_first_mode(modes):
+    """``tanks[i].modes``: the reduced model (the lowest sloshing mode kept, by count or by a
+    frequency band) with the static residual of the dropped modes has the tank's whole liquid
+    mass at ω → 0 (to 1e-6: without the residual it would lack the dropped modes' sloshing
+    masses, 2 % here) and, below the second mode, the sway coefficient of the mechanical model
+    with every mode (Graham–Rodriguez) within 1 %."""
+    A_ref, m_n, w_n = _mechanical_rect(W_T, D_T, M_LIQ, 0.0)
+    spec = 1 if modes == 1 else {"omega_max": 1.2 * w_n[0]}
+    tank = {"name": "t", "geometry": {"type": "rectangular", "length": LX_T, "width": W_T,
+            "height": H_T}, "fill": D_T / H_T, "liquid": {"density": RHO},
+            "mesh": {"size": W_T / 30}, "modes": spec}  # fmt: skip
+    setup = build_coupled(_held_ship_with(tank))
+    mm = setup.runs[0].steppers[0].model
+    assert int((~mm.zero).sum()) == 1
+    w = np.array([1e-4, 0.5 * w_n[0], 0.8 * w_n[0]])
+    A = tank_coefficients([TankResponse(setup.runs[0], G)], w)["A_T"][:, 1, 1]
+    assert A[0] == pytest.approx(M_LIQ, rel=1e-6)
+    assert M_LIQ - m_n[0] - (M_LIQ - m_n.sum()) > 0.015 * M_LIQ  # what the residual carries
+    for wi, Ai in zip(w[1:], A[1:], strict=True):
+        assert Ai == pytest.approx(_mechanical_rect(W_T, D_T, M_LIQ, wi)[0], rel=0.01)
+
+
+def test_reduced_model_with_every_mode_is_the_full_model():
+    """Consistency: ``modes`` at least the number of free-surface modes is the full model (the
+    same arrays), and dropping modes changes only the projections' q part by the residual."""
+    from slosh_cli.tank.modal import select_modes, truncate
+
+    tank = {"name": "t", "geometry": {"type": "rectangular", "length": LX_T, "width": W_T,
+            "height": H_T}, "fill": D_T / H_T, "liquid": {"density": RHO},
+            "mesh": {"size": W_T / 20}}  # fmt: skip
+    setup = build_coupled(_held_ship_with(tank))
+    mm = setup.runs[0].steppers[0].model
+    assert truncate(mm, select_modes(mm, count=mm.n_modes + 5)) is mm
+    red = truncate(mm, select_modes(mm, count=3))
+    assert red.n_modes == 3 + int(mm.zero.sum())
+    P, R = mm.ops[("load", 0)], red.ops[("load", 0)]
+    np.testing.assert_array_equal(R.eta, P.eta[:, : red.n_modes])
+    drop = np.arange(red.n_modes, mm.n_modes)
+    resid = P.eta[:, drop] @ (mm.gamma[drop] / mm.omega2[drop][:, None])
+    base = P.q if P.q is not None else 0.0
+    np.testing.assert_allclose(R.q, base + resid, rtol=1e-12, atol=1e-12 * np.abs(resid).max())
+    with pytest.raises(ValueError, match="at least one"):
+        select_modes(mm, count=0)

@@ -295,3 +295,48 @@ tanks:
         Tank.model_validate(
             dict(geometry=dict(type="rectangular", length=1, width=1, height=1), solver="fast")
         )
+
+
+# --------------------------------------------------------------------------- damping
+def test_tank_only_sloshing_damping_gives_its_decrement():
+    """``tanks[i].damping`` in a tank-only free decay (``initial: {mode: 1}``): the logarithmic
+    decrement 2πζ/√(1 − ζ²) within 2 % and the damped period 2π/(ω₁√(1 − ζ²)) within 0.5 %,
+    ω₁ = √(g k tanh k h) (analytic); without damping the decrement is zero."""
+    from slosh_cli.config import Case, validate
+    from slosh_cli.coupling.prescribed import case_runs
+    from tests.vessel.reference import period_and_decrement
+
+    def decay(zeta):
+        case = validate(Case, {"name": "d", "simulation": {"duration": 12.0, "dt": 0.005},
+                               "tanks": [{"name": "t", "geometry": {"type": "rectangular",
+                                          "length": LX, "width": W, "height": 1.0},
+                                          "fill": DEPTH, "mesh": {"size": W / 30},
+                                          "damping": zeta,
+                                          "initial": {"mode": 1, "amplitude": 0.01}}],
+                               "outputs": {"probes": [[0.0, W / 2]]}})  # fmt: skip
+        out = simulate(case_runs(case), 0.005, 12.0)
+        return period_and_decrement(out["time"], out["t"]["probe_elevation"][:, 0])
+
+    zeta = 0.04
+    T, dec = decay(zeta)
+    assert dec == pytest.approx(2 * np.pi * zeta / np.sqrt(1 - zeta**2), rel=0.02)
+    assert T == pytest.approx(2 * np.pi / (W1 * np.sqrt(1 - zeta**2)), rel=0.005)
+    assert abs(decay(0.0)[1]) < 1e-3
+
+
+@pytest.mark.parametrize("key, value", [("damping", 0.05), ("modes", 10)])
+def test_damping_and_reduced_models_need_the_modal_solver(key, value):
+    """A compressible liquid is solved directly: ``damping`` or ``modes`` on it is an input error
+    naming the key (exit 2 at the command line), in tank-only and in vessel runs."""
+    from slosh_cli.config import Case, validate
+    from slosh_cli.coupling.prescribed import case_runs
+
+    tank = {"name": "t", "geometry": {"type": "rectangular", "length": LX, "width": W,
+            "height": 1.0}, "fill": DEPTH, "mesh": {"size": W / 8},
+            "liquid": {"sound_speed": 1400.0}, key: value,
+            "motion": {"type": "harmonic", "dof": "sway", "amplitude": 0.01,
+                       "period": 1.0}}  # fmt: skip
+    case = validate(Case, {"name": "d", "simulation": {"duration": 1.0, "dt": 0.01},
+                           "tanks": [tank]})  # fmt: skip
+    with pytest.raises(SloshInputError, match=rf"tanks\[0\]\.{key}: .*modal solver"):
+        case_runs(case)

@@ -127,7 +127,9 @@ def test_static_solver_fixes_the_mean_surface(rect):
 
 
 def test_results_independent_of_output_stride(rect):
-    """Writing every 3rd step gives exactly the rows of the every-step run."""
+    """Writing every 3rd step gives the rows of the every-step run: the state recurrence is the
+    same, only the kept rows are projected — by BLAS products whose blocking (and so the last
+    bit) depends on how many rows there are, hence 1e-13 of each quantity's largest value."""
     A, w, dt = 0.002, 5.0, 0.01
     outs = []
     for stride in (1, 3):
@@ -136,7 +138,9 @@ def test_results_independent_of_output_stride(rect):
     a, b = outs
     assert np.allclose(a["time"][::3], b["time"])
     for k in ("probe_elevation", "base_shear", "free_surface_elevation", "load_on_vessel"):
-        assert np.array_equal(a["tank"][k][::3], b["tank"][k]), k
+        fa, fb = a["tank"][k][::3], b["tank"][k]
+        assert fa.shape == fb.shape and np.max(np.abs(fa)) > 0
+        assert np.max(np.abs(fa - fb)) <= 1e-13 * np.max(np.abs(fa)), k
 
 
 def test_consistent_start_under_a_sudden_acceleration(rect):

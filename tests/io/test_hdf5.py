@@ -73,11 +73,16 @@ def test_layout_units_and_status(tmp_path):
 
 
 def test_output_stride_gives_the_same_rows(tmp_path):
+    """Every 4th row of the every-step file (the state recurrence is the same; the outputs are
+    BLAS products over the kept rows, whose blocking, and so the last bit, depends on how many
+    there are): to 1e-13 of each quantity's largest value."""
     a = read_result(run_case(load_case(write_case(tmp_path, "a", 1)), tmp_path / "a.h5"))
     b = read_result(run_case(load_case(write_case(tmp_path, "b", 4)), tmp_path / "b.h5"))
     assert np.allclose(a["time"][::4], b["time"])
     for k in ("free_surface_elevation", "base_shear", "wall_pressure", "load_on_vessel"):
-        assert np.array_equal(a["tanks"]["box"][k][::4], b["tanks"]["box"][k]), k
+        fa, fb = a["tanks"]["box"][k][::4], b["tanks"]["box"][k]
+        assert fa.shape == fb.shape and np.max(np.abs(fa)) > 0
+        assert np.max(np.abs(fa - fb)) <= 1e-13 * np.max(np.abs(fa)), k
 
 
 @pytest.mark.parametrize(
