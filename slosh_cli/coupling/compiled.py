@@ -283,7 +283,7 @@ def _rowdot(w, x):
 
 
 # --------------------------------------------------------------------------- the step loop
-@njit(cache=True, fastmath=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy", nogil=True)
 def _march(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb, Kc, Lc, Lu,
            x, u_n, tT, g_n, g_m, lf_n, lf_m, tw, prm, tau, tau_wf, env, rtol, max_iter,
            wv_on, wv_beta, wv_omega, wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim,

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -238,7 +239,6 @@ def build_coupled(case, base_dir=None) -> CoupledSetup:
     """The models of a case with a vessel and tanks (module docstring). Raises
     :class:`SloshInputError` for tanks outside the hull or overlapping, liquids heavier than
     the displacement, a motion on a tank, a solver or damping that does not apply."""
-    import time
 
     from slosh_cli.coupling.prescribed import case_runs, merge_timings
     from slosh_cli.coupling.tanks import TankSet
@@ -296,7 +296,7 @@ def simulate_coupled(
     setup: CoupledSetup | None = None,
     sink: Callable | None = None,
     duration: float | None = None,
-    block: int = 512,
+    block: int = 4096,
     keep_states: bool = False,
     observer: bool | None = None,
     compiled: bool | None = None,
@@ -406,7 +406,9 @@ def simulate_coupled(
         on_block=on_block,
         block=block,
     )
+    t_march = time.perf_counter()
     r = kernel.march(x0, n_steps, controller=ctl, compiled=compiled, **march_kw)
+    t_march = time.perf_counter() - t_march
     out: dict = {}
     if sink is None:
         out["time"] = np.concatenate(collected["time"])
@@ -443,6 +445,7 @@ def simulate_coupled(
         "radiation": case.vessel.radiation if case.vessel.type == "database" else "lumped",
         **{f"mass_{k}" if not k.startswith("mass") else k: v for k, v in setup.bookkeeping.items()},
         **{f"setup_{k}": v for k, v in setup.timings.items()},
+        "march_s": t_march,  # the steps with their outputs (wall time)
     }
     out["setup"] = setup
     if keep_states:  # per run, per component: the (η, η̇) rows of every output row

@@ -53,7 +53,9 @@ LF nonlinear terms exclude (docs/vessel.md), and the LF/WF split.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -275,44 +277,75 @@ class Kernel:
         cur = 0  # the last output row written (row 0 by march)
         # one call: about 1 % of the run, and never more than `block` output rows
         rows = max(1, min(block, n_steps // (100 * output_every)))
-        while m < n_steps:
-            r_end = min(n_out - 1, cur + rows)
-            m_end = n_steps if r_end == n_out - 1 else r_end * output_every
-            rb0, rb1 = cur + 1, r_end + 1
-            nrow = rb1 - rb0
-            TLb = np.zeros((nrow, ntank, 6))
-            PRb = np.zeros((nrow, npr))
-            nfb = nrow // fe + 2
-            frows = np.zeros(nfb, np.int64)
-            FE = np.zeros((nfb, Mtot))
-            FQ = np.zeros((nfb, C, 6))
-            nfield = np.zeros(1, np.int64)
-            cm._march(m, m_end, dt, output_every, ncol, ls.Phi, ls.P, ls.Q, ls.A[:12],
-                      ls.B[:12], self.Xg, self.Tg, fb, Kc, Lc, Lu, st["x"], st["u_n"], st["tT"],
-                      st["g_n"], st["g_m"], st["lf_n"], st["lf_m"], st["tw"], prm, *tabs,
-                      self.rtol, self.max_iter, *wv,
-                      pk["comp_off"], pk["comp_nm"], pk["comp_tank"], pk["comp_S"], pk["lam"],
-                      pk["two_zw"], pk["Dd"], pk["W0t"], pk["W1t"], pk["Gq"], pk["Sa"], pk["Sx"],
-                      pk["Tb"], pk["MqA"], pk["MqX"], pk["PRe"], pk["PRq"],
-                      pk["eta"], pk["v"], pk["a"], pk["qc_last"], BETA * dt * dt,
-                      (0.5 - BETA) * dt * dt, fe, rb0, X[rb0:rb1], XD[rb0:rb1], XW[rb0:rb1],
-                      TT[rb0:rb1], TWV[rb0:rb1], IT[rb0:rb1], TLb, PRb, frows, FE, FQ, nfield,
-                      stats)  # fmt: skip
+
+        cpu = {"march": 0.0, "outputs": 0.0}  # CPU time of each thread [s]
+
+        def march_call(*args):
+            t0 = time.thread_time()
+            cm._march(*args)
+            cpu["march"] += time.thread_time() - t0
+
+        def emit(done):
+            """The outputs of a finished call (main thread, while the next call marches)."""
+            nonlocal last
+            t0 = time.thread_time()
+            m_done, rb0, rb1, buffers = done
             if has_tanks:
+                TLb, PRb, frows, FE, FQ, nfield = buffers
                 nf = int(nfield[0])
                 T.put_block(rb0, TLb, PRb, frows[:nf], FE[:nf], FQ[:nf])
-            if stats[3]:  # diverged: the rows after the last finite one are not numbers
-                bad = int(stats[3]) // output_every + (1 if int(stats[3]) % output_every else 0)
-                for arr in (X, XD, XW, TT, TWV):
-                    arr[bad + 1 :] = np.nan
-                m_end, r_end = n_steps, n_out - 1
-                rb1 = n_out
-            m, cur = m_end, r_end
-            if on_block is not None and (rb1 - last >= block or m == n_steps):
+            if on_block is not None and (rb1 - last >= block or m_done == n_steps):
                 on_block(last, rb1)
                 last = rb1
             if progress is not None:
-                progress(m / n_steps)
+                progress(m_done / n_steps)
+            cpu["outputs"] += time.thread_time() - t0
+
+        # The compiled loop releases the GIL: call k + 1 marches on one core while the outputs
+        # of call k (tank projections, HDF5) are made on the other. The two touch different
+        # rows; the states are the march's alone.
+        pending = None
+        with ThreadPoolExecutor(max_workers=1, thread_name_prefix="slosh-march") as pool:
+            while m < n_steps:
+                r_end = min(n_out - 1, cur + rows)
+                m_end = n_steps if r_end == n_out - 1 else r_end * output_every
+                rb0, rb1 = cur + 1, r_end + 1
+                nrow = rb1 - rb0
+                TLb = np.zeros((nrow, ntank, 6))
+                PRb = np.zeros((nrow, npr))
+                nfb = nrow // fe + 2
+                frows = np.zeros(nfb, np.int64)
+                FE = np.zeros((nfb, Mtot))
+                FQ = np.zeros((nfb, C, 6))
+                nfield = np.zeros(1, np.int64)
+                job = pool.submit(
+                    march_call, m, m_end, dt, output_every, ncol, ls.Phi, ls.P, ls.Q, ls.A[:12],
+                    ls.B[:12], self.Xg, self.Tg, fb, Kc, Lc, Lu, st["x"], st["u_n"], st["tT"],
+                    st["g_n"], st["g_m"], st["lf_n"], st["lf_m"], st["tw"], prm, *tabs,
+                    self.rtol, self.max_iter, *wv,
+                    pk["comp_off"], pk["comp_nm"], pk["comp_tank"], pk["comp_S"], pk["lam"],
+                    pk["two_zw"], pk["Dd"], pk["W0t"], pk["W1t"], pk["Gq"], pk["Sa"], pk["Sx"],
+                    pk["Tb"], pk["MqA"], pk["MqX"], pk["PRe"], pk["PRq"],
+                    pk["eta"], pk["v"], pk["a"], pk["qc_last"], BETA * dt * dt,
+                    (0.5 - BETA) * dt * dt, fe, rb0, X[rb0:rb1], XD[rb0:rb1], XW[rb0:rb1],
+                    TT[rb0:rb1], TWV[rb0:rb1], IT[rb0:rb1], TLb, PRb, frows, FE, FQ, nfield,
+                    stats)  # fmt: skip
+                try:
+                    if pending is not None:
+                        emit(pending)
+                        pending = None
+                finally:
+                    job.result()  # the march is never left running behind an exception
+                if stats[3]:  # diverged: the rows after the last finite one are not numbers
+                    bad = int(stats[3]) // output_every + (1 if int(stats[3]) % output_every else 0)
+                    for arr in (X, XD, XW, TT, TWV):
+                        arr[bad + 1 :] = np.nan
+                    m_end, r_end = n_steps, n_out - 1
+                    rb1 = n_out
+                m, cur = m_end, r_end
+                pending = (m, rb0, rb1, (TLb, PRb, frows, FE, FQ, nfield))
+            if pending is not None:
+                emit(pending)
         if on_block is not None and last < n_out:
             on_block(last, n_out)
         if has_tanks:
@@ -324,7 +357,9 @@ class Kernel:
         tot = int(stats[0])
         self._stats = {"iterations_total": tot, "iterations_max": int(stats[1]),
                        "iterations_mean": tot / max(n_steps, 1),
-                       "unconverged_steps": int(stats[2])}  # fmt: skip
+                       "unconverged_steps": int(stats[2]),
+                       "march_thread_cpu_s": cpu["march"],
+                       "output_thread_cpu_s": cpu["outputs"]}  # fmt: skip
 
     # ------------------------------------------------------------------ march
     def march(

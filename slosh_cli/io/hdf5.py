@@ -154,6 +154,7 @@ class ResultWriter:
         self._bounds: dict[str, Bound] = {}
         self._extremes: dict[str, list] = {}
         self._lock = threading.RLock()
+        self._datasets: dict[str, h5py.Dataset] = {}  # open handles: no lookup per block
 
     # ------------------------------------------------------------------ lifecycle
     def __enter__(self) -> ResultWriter:
@@ -203,6 +204,7 @@ class ResultWriter:
             if f is None:
                 return
             self._f = None
+            self._datasets.clear()
             ok = status == "complete"
             closed = False
             try:
@@ -281,6 +283,12 @@ class ResultWriter:
         d.attrs["long_name"] = long_name
         self._set_bound(name, bound)
 
+    def _dataset(self, name: str) -> h5py.Dataset:
+        d = self._datasets.get(name)
+        if d is None:
+            d = self._datasets[name] = self.file[name]
+        return d
+
     def _set_bound(self, name: str, bound: Bound | None) -> None:
         self._bounds[name] = bound if bound is not None else default_bound(name, self.case)
 
@@ -311,7 +319,7 @@ class ResultWriter:
             keep = len(t) if bad is None else bad[0]
             with interrupts.deferred():
                 for name, block in ((tname, t), *((f"{group}/{k}", v) for k, v in fields.items())):
-                    d = f[name]
+                    d = self._dataset(name)
                     n0 = d.shape[0]
                     d.resize((n0 + keep, *d.shape[1:]))
                     d[n0:] = np.asarray(block)[:keep]
@@ -356,11 +364,11 @@ class ResultWriter:
         f = self.file
         with interrupts.deferred():
             n0 = self._n
-            ds = f["time"]
+            ds = self._dataset("time")
             ds.resize((n0 + keep,))
             ds[n0:] = t[:keep]
             for name, block in rows.items():
-                d = f[name]
+                d = self._dataset(name)
                 d.resize((n0 + keep, *d.shape[1:]))
                 d[n0:] = block[:keep]
                 self._track(name, t[:keep], block[:keep])
