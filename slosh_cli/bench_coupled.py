@@ -1,91 +1,188 @@
-"""Coupled ship–tank speed benchmark (``make bench`` group ``coupled``): the paper's baseline
-system (``cases/supply80_coupled_tank.yaml``: supply80 with the 50 × 12 × 8 m tank half full of
-oil, the baseline sea, wind and current) over ``hours`` of simulated time at Δt = 0.02 s, with
-its standard outputs written to HDF5. Measured in one run, each in a fresh file:
+"""Coupled ship–tank speed benchmark (``make bench`` group ``coupled``; docs/performance.md).
 
-* the coupled run (compiled kernel): set-up, march, wall time, real-time factor, iterations per
-  step — without and with the uncoupled reference ship (``outputs.uncoupled_reference``);
-* the uncoupled run (``simulation.coupled: false``: the frozen-liquid ship, and the tank driven
-  by its motion with nothing coming back — the sum of an uncoupled ship run and a tank run, in
-  one run with the same outputs), the ship alone, and the cost of the coupling: the coupled run
-  over the uncoupled one (target: < 20 % extra).
+The paper's baseline system (``cases/supply80_coupled_tank.yaml``: supply80 with the
+50 × 12 × 8 m tank half full of oil, default mesh, the baseline sea, wind and current),
+Δt = 0.02 s, its standard outputs (every step; the free-surface field and the wall section at
+their default 0.5 s stride) written to HDF5. Every run is a fresh process doing what
+``slosh run`` does — interpreter, imports, checks, set-up, march, HDF5 — timed from outside, with
+the tank set-up cache (:mod:`slosh_cli.tank.cache`) in a folder of the benchmark's own:
 
-``python -m slosh_cli.bench_coupled [hours]``.
+1. the set-up cold (empty cache: condensation and the dense eigenproblem) and warm (the model
+   read back), from the files' ``/coupling`` attributes;
+2. the 3-hour storm with a warm cache: wall time set-up included, real-time factor, µs per step,
+   peak memory (RSS) and the file size; the wall time of 1 h and 2 h too (linear growth: the
+   march time per simulated hour of each, and its spread);
+3. the reduced tank model (``tanks[0].modes: REDUCED_MODES``, static residual) on the same 3 h
+   storm: its real-time factor and the relative differences from the full model of the peak and
+   significant (4σ) roll, slosh height at the probes, base shear and overturning moment;
+4. the cost of the coupling: the coupled hour against the uncoupled one
+   (``simulation.coupled: false``) and the ship alone.
+
+``python -m slosh_cli.bench_coupled [hours]`` (default 3).
 """
 
 from __future__ import annotations
 
+import json
+import os
+import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 CASE = Path(__file__).resolve().parent.parent / "cases" / "supply80_coupled_tank.yaml"
+#: sloshing modes of the reduced model (of 1 784): the 1 % target on the baseline storm
+REDUCED_MODES = 20
 
 
-def _timed(fn) -> tuple[float, object]:
+def _child(spec: str) -> None:
+    """One run in this (fresh) process: ``spec`` JSON {out, duration, modes, coupled, ship}."""
+    import resource
+
     t0 = time.perf_counter()
-    out = fn()
-    return time.perf_counter() - t0, out
+    s = json.loads(spec)
+    from slosh_cli.config import load_case
+    from slosh_cli.coupling.runner import run
+
+    case = load_case(CASE)
+    case.simulation.duration = s["duration"]
+    case.outputs.plots = False
+    case.outputs.uncoupled_reference = False
+    if s.get("modes"):
+        case.tanks[0].modes = s["modes"]
+    if s.get("uncoupled"):
+        case.simulation.coupled = False
+    if s.get("ship"):
+        case.tanks = []
+    path = run(case, Path(s["out"]))
+    wall = time.perf_counter() - t0
+    ru = resource.getrusage(resource.RUSAGE_SELF)
+    print(json.dumps({"inner_wall_s": wall, "rss_mib": ru.ru_maxrss / 1024.0,
+                      "cpu_s": ru.ru_utime + ru.ru_stime, "path": str(path)}))  # fmt: skip
 
 
-def bench_coupled(hours: float = 1.0) -> dict:
-    """Run the benchmark, print the figures and return them."""
+def _run(tmp: Path, name: str, cache: Path, **spec) -> dict:
+    """A child run; its wall time from outside (interpreter start included), its figures."""
     import h5py
 
-    from slosh_cli.config import load_case
-    from slosh_cli.coupling.coupled import run_coupled_case
-    from slosh_cli.coupling.ship_run import run_ship_case
-
-    duration = 3600.0 * hours
-    base = load_case(CASE)
-    n = int(round(duration / base.simulation.dt))
-
-    def case(**outputs):
-        c = base.model_copy(deep=True)
-        c.simulation.duration = duration
-        c.outputs.plots = False
-        for k, v in outputs.items():
-            setattr(c.outputs, k, v)
-        return c
-
-    res = {}
-    with tempfile.TemporaryDirectory() as tmp:
-        tmp = Path(tmp)
-        # the coupled run alone (compile the kernel first: numba caches it on disk)
-        run_coupled_case(_short(case(uncoupled_reference=False)), tmp / "warm.h5")
-        t_c, out = _timed(lambda: run_coupled_case(case(uncoupled_reference=False),
-                                                   tmp / "c.h5"))  # fmt: skip
-        with h5py.File(out) as f:
-            it = f["coupling"].attrs["iterations_mean"]
-            it_max = f["coupling"].attrs["iterations_max"]
-        t_cu, _ = _timed(lambda: run_coupled_case(case(uncoupled_reference=True), tmp / "cu.h5"))
-        unc = case(uncoupled_reference=False)
-        unc.simulation.coupled = False
-        t_u, _ = _timed(lambda: run_coupled_case(unc, tmp / "u.h5"))
-        ship = case()
-        ship.tanks = []
-        t_s, _ = _timed(lambda: run_ship_case(ship, tmp / "s.h5"))
-    rtf = duration / t_c
-    res.update(coupled_s=t_c, coupled_with_reference_s=t_cu, uncoupled_s=t_u, ship_s=t_s,
-               rtf=rtf, iterations_mean=float(it), overhead=t_c / t_u - 1.0)  # fmt: skip
-    print(f"coupled: {CASE.name}, {hours:g} h simulated, dt = 0.02 s ({n} steps), HDF5 outputs")
-    print(f"  coupled run: {t_c:.2f} s wall ({t_c / n * 1e6:.1f} us/step incl. set-up and "
-          f"output), real-time factor {rtf:.0f}; iterations per step: mean {it:.3f}, "
-          f"max {it_max}")  # fmt: skip
-    print(f"  with the uncoupled reference ship: {t_cu:.2f} s (real-time factor "
-          f"{duration / t_cu:.0f})")  # fmt: skip
-    print(f"  uncoupled run (ship + tank, nothing back): {t_u:.2f} s; ship alone: {t_s:.2f} s")
-    print(f"  cost of the coupling: coupled / uncoupled = {t_c / t_u:.3f} "
-          f"({100 * res['overhead']:+.1f} %, target < +20 %)")  # fmt: skip
+    out = tmp / f"{name}.h5"
+    # as `slosh run` (slosh_cli/cli): one BLAS thread; the march has the other core
+    env = {"OPENBLAS_NUM_THREADS": "1", **os.environ, "SLOSH_CACHE_DIR": str(cache)}
+    arg = json.dumps({"out": str(out), **spec})
+    t0 = time.perf_counter()
+    done = subprocess.run(
+        [sys.executable, "-c", f"from slosh_cli.bench_coupled import _child; _child({arg!r})"],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    wall = time.perf_counter() - t0
+    if done.returncode != 0:
+        raise RuntimeError(f"benchmark run {name} failed:\n{done.stderr[-2000:]}")
+    res = json.loads(done.stdout.strip().splitlines()[-1])
+    res["wall_s"] = wall
+    path = Path(res["path"])
+    res["file_mib"] = path.stat().st_size / 2**20
+    with h5py.File(path) as f:
+        a = dict(f["coupling"].attrs) if "coupling" in f else {}
+        res["setup_s"] = float(a.get("setup_tanks_s", 0.0))
+        res["cache"] = str(a.get("setup_cache", "-"))
+        res["march_s"] = float(a.get("march_s", np.nan))
+        res["iterations_mean"] = float(a.get("iterations_mean", np.nan))
+        # the two threads of the march (compiled steps | outputs and HDF5): on an idle machine
+        # the run takes its serial part (imports, checks, set-up) plus the longer of the two
+        mc = float(a.get("march_thread_cpu_s", 0.0))
+        oc = float(a.get("output_thread_cpu_s", 0.0))
+        res["march_cpu_s"], res["output_cpu_s"] = mc, oc
+        res["idle_estimate_s"] = res["cpu_s"] - mc - oc + max(mc, oc)
+        if "tanks" in f:
+            res["stats"] = _statistics(f)
+    path.unlink()
     return res
 
 
-def _short(c):
-    s = c.model_copy(deep=True)
-    s.simulation.duration = 10.0
-    return s
+def _statistics(f) -> dict:
+    """Peak (max |x|) and significant (4σ) values of the quantities of the reduced-model
+    target, from an open result file."""
+    tk = f["tanks"][next(iter(f["tanks"]))]
+    q = {
+        "roll": f["vessel/eta"][:, 3],
+        "slosh height": np.max(np.abs(tk["probe_elevation"][:]), axis=1),
+        "base shear (sway)": tk["base_shear"][:, 1],
+        "overturning moment (roll)": tk["overturning_moment"][:, 0],
+    }
+    return {k: (float(np.max(np.abs(v))), float(4.0 * np.std(v))) for k, v in q.items()}
+
+
+def bench_coupled(hours: float = 3.0, echo=print) -> dict:
+    """Run the benchmark, print the figures and return them."""
+    import h5py  # noqa: F401  (fail before the runs when it is missing)
+
+    duration = 3600.0 * hours
+    dt = 0.02
+    n = int(round(duration / dt))
+    res: dict = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        cache = tmp / "cache"
+        # the compiled kernel is cached by numba on disk: compile it before anything is timed
+        _run(tmp, "compile", tmp / "other-cache", duration=2.0)
+        cold = _run(tmp, "cold", cache, duration=60.0)
+        warm = {h: _run(tmp, f"warm{h}", cache, duration=3600.0 * h) for h in (1, 2)}
+        full = _run(tmp, "full", cache, duration=duration)
+        reduced_cold = _run(tmp, "reduced-cold", cache, duration=60.0, modes=REDUCED_MODES)
+        reduced = _run(tmp, "reduced", cache, duration=duration, modes=REDUCED_MODES)
+        unc = _run(tmp, "uncoupled", cache, duration=3600.0, uncoupled=True)
+        ship = _run(tmp, "ship", cache, duration=3600.0, ship=True)
+    rtf = duration / full["wall_s"]
+    per_hour = {1: warm[1]["march_s"], 2: warm[2]["march_s"] / 2, hours: full["march_s"] / hours}
+    mean = float(np.mean(list(per_hour.values())))
+    spread = max(abs(v / mean - 1.0) for v in per_hour.values())
+    diffs = {
+        k: (reduced["stats"][k][0] / full["stats"][k][0] - 1.0,
+            reduced["stats"][k][1] / full["stats"][k][1] - 1.0)
+        for k in full["stats"]
+    }  # fmt: skip
+    res.update(cold=cold, warm=warm, full=full, reduced=reduced, uncoupled=unc, ship=ship,
+               rtf=rtf, rtf_reduced=duration / reduced["wall_s"], per_hour=per_hour,
+               spread=spread, diffs=diffs)  # fmt: skip
+    load = os.getloadavg()
+    echo(f"coupled: {CASE.name}, default mesh, dt = {dt:g} s, standard HDF5 outputs; each run a "
+         f"fresh process timed from outside (load average before: {load[0]:.2f})")  # fmt: skip
+    echo(f"  tank set-up: cold {cold['setup_s']:.2f} s (cache {cold['cache']}), warm "
+         f"{full['setup_s']:.2f} s (cache {full['cache']})")  # fmt: skip
+    echo(f"  {hours:g} h storm ({n} steps), warm cache: {full['wall_s']:.2f} s wall set-up "
+         f"included -> real-time factor {rtf:.0f} (target >= 1000); march {full['march_s']:.2f} s "
+         f"({full['march_s'] / n * 1e6:.1f} us/step with outputs); iterations per step "
+         f"{full['iterations_mean']:.3f}")  # fmt: skip
+    echo(f"    CPU: {full['cpu_s']:.2f} s in all; compiled steps {full['march_cpu_s']:.2f} s on "
+         f"one core while the outputs took {full['output_cpu_s']:.2f} s on the other -> "
+         f"{full['idle_estimate_s']:.2f} s on an idle machine (real-time factor "
+         f"{duration / full['idle_estimate_s']:.0f})")  # fmt: skip
+    echo(f"    peak memory {full['rss_mib']:.0f} MiB (target < 1024) with the free-surface field; "
+         f"result file {full['file_mib']:.0f} MiB")  # fmt: skip
+    cold_wall = full["wall_s"] - full["setup_s"] + cold["setup_s"]
+    echo(f"    with a cold set-up: {cold_wall:.2f} s (real-time factor "
+         f"{duration / cold_wall:.0f})")  # fmt: skip
+    echo("  linear growth, march time per simulated hour: "
+         + ", ".join(f"{h:g} h: {v:.2f} s" for h, v in per_hour.items())
+         + f" (largest deviation from their mean {100 * spread:.1f} %, target 10 %); wall "
+         + ", ".join(f"{h} h {warm[h]['wall_s']:.2f} s" for h in warm))  # fmt: skip
+    echo(f"  reduced model, {REDUCED_MODES} sloshing modes + static residual: set-up cold "
+         f"{reduced_cold['setup_s']:.2f} s, {hours:g} h in {reduced['wall_s']:.2f} s -> real-time "
+         f"factor {res['rtf_reduced']:.0f}; against the full model "
+         f"(peak, significant):")  # fmt: skip
+    for k, (dp, ds) in diffs.items():
+        echo(f"    {k:27s} {100 * dp:+.2f} %  {100 * ds:+.2f} %  (target within 1 %)")
+    echo(f"  1 h: coupled {warm[1]['wall_s']:.2f} s, uncoupled (frozen liquid, tank driven) "
+         f"{unc['wall_s']:.2f} s, ship alone {ship['wall_s']:.2f} s; coupled / uncoupled march "
+         f"{warm[1]['march_s'] / unc['march_s']:.2f}")  # fmt: skip
+    return res
 
 
 if __name__ == "__main__":
-    bench_coupled(float(sys.argv[1]) if len(sys.argv) > 1 else 1.0)
+    bench_coupled(float(sys.argv[1]) if len(sys.argv) > 1 else 3.0)

@@ -6,10 +6,11 @@
 solvers, each in a fresh process (so that each peak memory is its own), one after the other:
 
 - modal (the default for incompressible tanks): the full 600 s;
-- direct (sparse Newmark, one substitution per step): ``direct_duration`` (60 s by default),
+- direct (sparse Newmark, one substitution per step; the path of compressible tanks, so the
+  liquid here has c = 1400 m/s): ``direct_duration`` (60 s by default),
   its wall time extrapolated linearly to 600 s (the per-step cost is constant), together with
   the time per step against one forward/back substitution of the same factor, timed inside the
-  run (target ratio < 1.5).
+  run (target ratio < 1.5), the factorization (SuperLU, its ordering) and its fill-in.
 
 Printed and returned: set-up time, wall time, real-time factor (simulated s / wall s), µs per
 step, peak memory, and the speed-up modal vs direct measured in this same run.
@@ -32,7 +33,7 @@ tanks:
   - name: cargo
     geometry: {{type: rectangular, length: 50.0, width: 12.0, height: 8.0}}
     fill: 0.5
-    liquid: {{density: 820.0, sound_speed: .inf}}
+    liquid: {{density: 820.0, sound_speed: {c}}}
     position: [0.0, 0.0, 1.5]
     motion: {{type: harmonic, dof: sway, amplitude: 0.05, period: 4.8, ramp: 20.0}}
     solver: {solver}
@@ -73,7 +74,9 @@ def run_solver(solver: str, duration: float, dt: float) -> dict:
     out: dict = {"solver": solver, "duration_s": duration, "steps": int(round(duration / dt))}
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "bench.yaml"
-        path.write_text(CASE.format(duration=duration, dt=dt, solver=solver))
+        # the direct path is the compressible tanks' (sound speed of oil): the modal one needs c = ∞
+        c = ".inf" if solver == "modal" else "1400.0"
+        path.write_text(CASE.format(duration=duration, dt=dt, solver=solver, c=c))
         case = load_case(path)
         t0 = time.perf_counter()
         runs = prescribed.case_runs(case)
@@ -86,6 +89,12 @@ def run_solver(solver: str, duration: float, dt: float) -> dict:
         if solver == "direct":
             nm = run.steppers[0]
             out["factor_nnz"] = nm.factor.nnz
+            out["matrix_nnz"] = (fe.K + fe.M).nnz
+            out["ordering"] = (
+                "nested dissection of the structured grid"
+                if nm.factor.perm is not None
+                else "minimum degree (MMD_AT_PLUS_A)"
+            )
             out["substitution_alone_s"] = _substitution_time(nm.factor, fe.n)
             timer = _Timer(nm.factor.solve)
             nm.factor.solve = timer
@@ -166,7 +175,9 @@ def bench_tank_response(
         f"particles, HDF5)\n"
         f"    peak memory {m['peak_memory_mib']:.0f} MiB (result file "
         f"{m['result_file_mib']:.0f} MiB, written in chunks)\n"
-        f"  direct (factor nnz {d['factor_nnz'] / 1e6:.1f} M), timed over {d['duration_s']:g} s "
+        f"  direct, compressible liquid c = 1400 m/s: SuperLU (scipy splu) with "
+        f"{d['ordering']}, factor nnz {d['factor_nnz'] / 1e6:.1f} M = fill-in "
+        f"{d['factor_nnz'] / d['matrix_nnz']:.1f} x nnz(K + M); timed over {d['duration_s']:g} s "
         f"({d['steps']} steps) and extrapolated to {duration:g} s:\n"
         f"    setup {d['setup_s']:.2f} s, wall time {d_wall:.0f} s (measured "
         f"{d['wall_s']:.1f} s), real-time factor {d['real_time_factor']:.2f}, "
