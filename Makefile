@@ -13,7 +13,7 @@ JOBS   ?= 2
 XDIST  := -n $(JOBS) --dist loadfile
 PAR    := OMP_NUM_THREADS=1
 
-.PHONY: install run test test-fast test-slow mutants bench lint clean
+.PHONY: install run test test-fast test-slow mutants bench lint clean regression-update
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -43,6 +43,11 @@ test-slow: install
 ## and check that the quick suite fails (exit 1 if a mutant survives). Subset: MUTANTS=a,b
 mutants: install
 	$(BIN)/python tests/mutants/run.py --jobs $(JOBS) $(if $(MUTANTS),--only $(MUTANTS))
+
+## regression-update: regenerate the regression references of tests/regression/ (after a deliberate
+## change of the results; then add a line to tests/regression/CHANGELOG.md). One: REGRESSION=ship.yaml
+regression-update: install
+	$(BIN)/python -m tests.regression.update $(REGRESSION)
 
 ## bench: the speed figures the issues ask for
 bench: install

@@ -14,6 +14,11 @@ zero, where a value-by-value relative test fails on round-off; and a column that
 symmetry (yaw in beam seas, the longitudinal base shear of a tank in sway: 1e-16 of noise) is
 measured against its unit group's scale rather than against its own noise.
 
+**Sweep summaries** are compared statistic by statistic, case by case, with the same scale: the
+statistic's largest |value| over the cases and over the quantities of its unit; the
+zero-crossing period of a quantity that is round-off (zero by symmetry) is not compared (it is
+the period of noise).
+
 **Also a difference** (exit 1): a dataset in one file only, a shape that differs, a different
 ``status``, different resolved cases (the keys that differ are named), a case of one sweep
 folder missing from the other. Only noted: different warnings or versions.
@@ -330,10 +335,30 @@ def _compare_summaries(a: Path, b: Path, rtol: float, atol: float, rep: Report) 
         rep.problems.append(f"summary: quantity {q} only in {a if q in qa else b}")
     rows_a = [ia[h] for h in common]
     rows_b = [ib[h] for h in common]
-    for q in [q for q in sb["quantities"] if q in qa]:
+    both = [q for q in sb["quantities"] if q in qa]
+
+    def top(stat, q):
+        y = sb["statistics"][stat][rows_b, qb[q]]
+        y = y[np.isfinite(y)]
+        return float(np.abs(y).max()) if y.size else 0.0
+
+    # the scale of a statistic in units: its largest |value| over the quantities of its unit
+    # (as columns of a file); a quantity whose maximum is round-off beside its unit's (zero by
+    # symmetry) has no meaningful zero-crossing period: that one is not compared
+    group: dict[tuple[str, str], float] = {}
+    for q in both:
+        for stat in sb["statistics"]:
+            key = (sb["units"][qb[q]], stat)
+            group[key] = max(group.get(key, 0.0), top(stat, q))
+    skipped = []
+    for q in both:
         units = sb["units"][qb[q]]
+        noise = top("max", q) <= 1e-9 * group.get((units, "max"), 0.0)
         for stat, tb in sb["statistics"].items():
             if stat not in sa["statistics"]:
+                continue
+            if stat == "tz" and noise:
+                skipped.append(q)
                 continue
             x = sa["statistics"][stat][rows_a, qa[q]]
             y = tb[rows_b, qb[q]]
@@ -343,7 +368,7 @@ def _compare_summaries(a: Path, b: Path, rtol: float, atol: float, rep: Report) 
             if not fin.any():
                 continue
             d = np.abs(x[fin] - y[fin])
-            scale = float(np.abs(y[fin]).max())
+            scale = top(stat, q) if stat == "tz" else group[(units, stat)]
             j = int(np.argmax(d))
             tol = atol + rtol * scale
             rep.differences.append(
@@ -353,10 +378,15 @@ def _compare_summaries(a: Path, b: Path, rtol: float, atol: float, rep: Report) 
                     scale,
                     tol,
                     f"case {np.array(common)[fin][j]}",
-                    units,
+                    "s" if stat == "tz" else units,
                     bool(d[j] <= tol),
                 )
             )
+    if skipped:
+        rep.notes.append(
+            f"summary: the zero-crossing period of {', '.join(skipped)} (round-off "
+            "beside the other quantities of its unit) is not compared"
+        )
 
 
 def compare(a: str | Path, b: str | Path, rtol: float = RTOL, atol: float = ATOL) -> Report:
