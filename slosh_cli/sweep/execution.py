@@ -344,7 +344,7 @@ def warm_up(tasks: list[dict]) -> dict:
         with tempfile.TemporaryDirectory(prefix="slosh-warm-") as tmp:
             try:
                 run(_case_of(shortened(task)), Path(tmp) / "warm.h5")
-            except (SloshInputError, Exception):  # noqa: BLE001 - only a warm-up
+            except Exception:  # noqa: BLE001 - only a warm-up
                 pass
         done[kind] = time.perf_counter() - t0
     return done
@@ -702,7 +702,7 @@ def run_sweep(
         if on_plan is not None:
             on_plan(len(todo), skipped)
         tasks = [make_task(c, folder, token, rao) for c in todo]
-        warm = warm_up(tasks) if tasks else {}
+        warm: dict[str, float] = {}
         records: dict[str, dict] = {}
 
         def on_record(rec: dict) -> None:
@@ -719,6 +719,8 @@ def run_sweep(
 
         interrupted: BaseException | None = None
         try:
+            if tasks:
+                warm = warm_up(tasks)
             if tasks and scheduler:
                 run_dask(scheduler, tasks, on_record, folder)
             elif tasks:
