@@ -19,7 +19,9 @@ killed are removed when the next one starts.
 **Local pool** (``workers`` processes, default the number of cores): each worker is a process
 started once (``forkserver``: forked from a server process that has imported the library, so a
 worker starts in milliseconds), which runs one case at a time, sent by the parent through a
-pipe, and sends back its record (status, error, statistics). A worker that dies during a case
+pipe, and sends back its record (status, error, statistics). Workers load OpenBLAS with one
+thread each (``OPENBLAS_NUM_THREADS``, ``OMP_NUM_THREADS``, ``MKL_NUM_THREADS`` = 1 unless set):
+N workers share N cores without oversubscribing them. A worker that dies during a case
 (killed, out of memory) is replaced and its case is run again, at most :data:`MAX_ATTEMPTS`
 times in all; then the case is recorded as failed. Workers end with the parent (``prctl
 PR_SET_PDEATHSIG`` on Linux, and a thread watching the parent process): a parent killed by
@@ -401,6 +403,26 @@ def _worker_main(conn, main_pid: int) -> None:
                 return
 
 
+#: Thread-pool sizes of the numerical libraries, read when they load: a local worker gets one
+#: thread each unless the user set them (N workers on N cores; more would oversubscribe them).
+THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+@contextlib.contextmanager
+def _one_thread_each():
+    """Set the unset :data:`THREAD_VARS` to 1 in this process's environment while a worker (or
+    the server it is forked from) starts, so that it loads OpenBLAS with one thread; restored
+    afterwards (the parent's own libraries are loaded already)."""
+    added = [v for v in THREAD_VARS if v not in os.environ]
+    for v in added:
+        os.environ[v] = "1"
+    try:
+        yield
+    finally:
+        for v in added:
+            os.environ.pop(v, None)
+
+
 def _context():
     import multiprocessing as mp
 
@@ -419,7 +441,7 @@ def prestart() -> None:
     if ctx.get_start_method() == "forkserver":
         from multiprocessing import forkserver
 
-        with contextlib.suppress(Exception):
+        with contextlib.suppress(Exception), _one_thread_each():
             forkserver.ensure_running()
 
 
@@ -430,7 +452,8 @@ class _Worker:
         self.proc = ctx.Process(
             target=_worker_main, args=(child, main_pid), daemon=True, name="slosh-sweep-worker"
         )
-        self.proc.start()
+        with _one_thread_each():
+            self.proc.start()
         child.close()
         self.task: dict | None = None
         self.ready = False
