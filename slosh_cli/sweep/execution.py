@@ -44,6 +44,8 @@ code in ``__pycache__``. Workers started together on a cold cache would each com
 20 s) and write the cache at the same time. So the parent first runs, for each run kind of the
 sweep that uses the kernel (ship-only, DP, coupled), the first case of that kind shortened to a
 few steps (:func:`warm_up`): the kernel is compiled once and the workers load it from the cache.
+A single local worker (``workers`` 1, or one case to run) has nothing to race with and compiles
+or loads the kernel itself: no warm-up.
 On a Dask cluster the same is done on one worker of each other host before the cases are
 submitted.
 """
@@ -742,8 +744,8 @@ def run_sweep(
 
         interrupted: BaseException | None = None
         try:
-            if tasks:
-                warm = warm_up(tasks)
+            if tasks and (scheduler or min(workers, len(tasks)) > 1):
+                warm = warm_up(tasks)  # one local worker compiles alone: no race to avoid
             if tasks and scheduler:
                 run_dask(scheduler, tasks, on_record, folder)
             elif tasks:
