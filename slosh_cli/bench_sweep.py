@@ -10,13 +10,17 @@ coarser tank mesh (1.5 m) and Hs = 1, 1.5, …, 4.5 m (``--set environment.waves
   overhead per case, (1-worker sweep − reference) / 8 (target < 0.5 s): the validation and
   checks of every case, the worker server's start, the kernel warm-up, the dispatch, the
   statistics and the summary;
-* that the two sweeps' results agree (``slosh compare``).
+* that the two sweeps' results agree (``slosh compare``);
+* what the machine gives at the time: the load average before and after, and the speed-up of
+  a pure-Python loop on 2 processes against 1 (the same 8 pieces of work): the speed-up a
+  sweep can reach at best while other work shares the cores.
 
 ``python -m slosh_cli.bench_sweep [duration]``.
 """
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import tempfile
@@ -51,6 +55,27 @@ def _sequential(case: str, out: str) -> None:
         run(c.case, Path(out) / f"{c.hash}.h5")
 
 
+def _spin(n: int) -> int:
+    s = 0
+    for i in range(n):
+        s += i * i
+    return s
+
+
+def machine_speedup(n: int = 3_000_000) -> float:
+    """Wall time of 8 pure-Python loops on 1 process over that on 2 (a fork pool): the parallel
+    speed-up the machine gives at the moment (2 on an idle 2-core machine)."""
+    import multiprocessing as mp
+
+    times = []
+    for w in (1, 2):
+        t0 = time.perf_counter()
+        with mp.get_context("fork").Pool(w) as pool:
+            pool.map(_spin, [n] * N_CASES)
+        times.append(time.perf_counter() - t0)
+    return times[0] / times[1]
+
+
 def _timed(cmd: list[str]) -> float:
     t0 = time.perf_counter()
     r = subprocess.run(cmd, capture_output=True, text=True)
@@ -63,6 +88,8 @@ def _timed(cmd: list[str]) -> float:
 def bench_sweep(duration: float = 400.0) -> dict:
     """Run the benchmark, print the figures and return them."""
     slosh = str(Path(sys.executable).with_name("slosh"))
+    load0 = os.getloadavg()
+    spin0 = machine_speedup()
     with tempfile.TemporaryDirectory(prefix="slosh-bench-sweep-") as tmp:
         tmp = Path(tmp)
         case = _write_case(tmp, duration)
@@ -90,7 +117,12 @@ def bench_sweep(duration: float = 400.0) -> dict:
         same = subprocess.run(
             [slosh, "compare", str(tmp / "w2"), str(tmp / "w1")], capture_output=True, text=True
         )
+    spin1 = machine_speedup()
+    load1 = os.getloadavg()
     res = {
+        "load_before": load0,
+        "load_after": load1,
+        "machine_speedup": (spin0, spin1),
         "sequential_s": t_seq,
         "workers1_s": t1,
         "workers2_s": t2,
@@ -112,6 +144,13 @@ def bench_sweep(duration: float = 400.0) -> dict:
         f"  sweep machinery overhead per case: {res['overhead_per_case_s']:.2f} s (target < 0.5 s)"
     )
     print(f"  1- and 2-worker results identical (slosh compare): {res['identical']}")
+    print(
+        f"  machine: {os.cpu_count()} cores, load average (1, 5, 15 min) "
+        f"{' '.join(f'{x:.2f}' for x in load0)} before, "
+        f"{' '.join(f'{x:.2f}' for x in load1)} after; a pure-Python loop runs "
+        f"{spin0:.2f}x / {spin1:.2f}x faster on 2 processes than on 1 (before / after): "
+        "the best speed-up available at the time"
+    )
     return res
 
 
