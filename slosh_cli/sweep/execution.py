@@ -158,7 +158,7 @@ def log_line(folder: Path, text: str) -> None:
 def make_task(sc, folder: Path, token: str, rao: dict | None = None) -> dict:
     """The picklable task of a :class:`~slosh_cli.sweep.spec.SweepCase`: its data and text, the
     base case's path (relative files), the folder and its token, the swept values."""
-    src = sc.case._source_path
+    src = sc.case.source_path
     return {
         "hash": sc.hash,
         "data": sc.data,
@@ -184,9 +184,7 @@ def _case_of(task: dict):
     from slosh_cli.config import Case, validate
 
     case = validate(Case, copy.deepcopy(task["data"]), f"sweep case {task['hash']}")
-    case._source_path = Path(task["source_path"]) if task.get("source_path") else None
-    case._source_text = task["text"]
-    return case
+    return case.attach_source(task.get("source_path"), task["text"])
 
 
 def _shared(folder: Path, token: str) -> bool:
@@ -210,7 +208,7 @@ def _run_rao(case, out: Path, opts: dict) -> None:
     from slosh_cli.coupling.frequency import rao_case
     from slosh_cli.io.rao import write_rao
 
-    base = case._source_path.parent if case._source_path is not None else None
+    base = case.base_dir
     res = rao_case(
         case,
         omega=None,

@@ -535,9 +535,8 @@ def build_cases(base_path: str | Path, spec: SweepSpec, check: bool = True) -> l
                     dk = copy.deepcopy(d)
                     set_value(dk, ("simulation", "seed"), seed)
                     case = validate(Case, dk, f"{base_path} with {where}")
-                case._source_path = source_path
                 ctext = case_text(dk, base_path.name, params, seed)
-                case._source_text = ctext
+                case.attach_source(source_path, ctext)
                 kind = run_kind(case)
                 warns = list(check_case(case)) if check else []
             except SloshInputError as exc:
