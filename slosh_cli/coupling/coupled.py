@@ -4,10 +4,10 @@
 :func:`build_coupled` turns a case with a ``vessel:`` and ``tanks:`` into the models: the tanks'
 FE / modal models (:mod:`slosh_cli.tank`), started at rest in static equilibrium with the
 initial heel (or from ``tanks[i].initial``), the mass bookkeeping (§ below) and the
-:class:`slosh_cli.coupling.tanks.TankSet` closure. :func:`simulate_coupled` marches them with
-the one vessel kernel (:class:`slosh_cli.coupling.kernel.Kernel`; DP through the controller of
-:mod:`slosh_cli.coupling.dp`) and streams blocks of output rows; :func:`run_coupled_case` writes
-them to one HDF5 file (the vessel group of ship runs, one group per tank as in tank-only runs,
+:class:`slosh_cli.coupling.kernels.tank_set.TankSet` closure. :func:`simulate_coupled` marches
+them with the one vessel kernel (:class:`slosh_cli.coupling.kernels.step.Kernel`; DP through the
+controller of :mod:`slosh_cli.coupling.kernels.closed_loop`) and streams blocks of output rows;
+:func:`run_coupled_case` writes them to one HDF5 file (the vessel group of ship runs, one group per tank as in tank-only runs,
 and ``/coupling``).
 
 Mass bookkeeping (docs/coupling.md §4). A database ship's loaded condition includes its cargo
@@ -46,7 +46,7 @@ class CoupledSetup:
     """The models of a coupled case. ``p``: the vessel the kernel integrates (dry ship when
     coupled, dry + frozen liquids when uncoupled); ``p_loaded``: the case's vessel as given;
     ``runs``: the tanks (:class:`slosh_cli.coupling.prescribed.TankRun`); ``tanks``: their
-    :class:`~slosh_cli.coupling.tanks.TankSet`; ``method``: vessel integrator;
+    :class:`~slosh_cli.coupling.kernels.tank_set.TankSet`; ``method``: vessel integrator;
     ``bookkeeping``: masses [kg], displacement balance [-], frozen inertia (6 × 6)."""
 
     case: object
@@ -150,8 +150,8 @@ def check_tanks_in_ship(case, db=None) -> None:
 def _settle(run, q_t: np.ndarray) -> None:
     """Start a tank at rest in static equilibrium under the rigid accelerations ``q_t`` (tank
     axes; the heel term of an initial heel): a level free surface in the earth frame."""
-    from slosh_cli.coupling.modal import ModalState
-    from slosh_cli.coupling.newmark import State, static_pressure
+    from slosh_cli.coupling.kernels.direct_newmark import State, static_pressure
+    from slosh_cli.coupling.kernels.modal_newmark import ModalState
 
     states = []
     for c, st, s0 in zip(run.comps, run.steppers, run.states, strict=True):
@@ -240,8 +240,8 @@ def build_coupled(case, base_dir=None) -> CoupledSetup:
     :class:`SloshInputError` for tanks outside the hull or overlapping, liquids heavier than
     the displacement, a motion on a tank, a solver or damping that does not apply."""
 
+    from slosh_cli.coupling.kernels.tank_set import TankSet
     from slosh_cli.coupling.prescribed import case_runs, merge_timings
-    from slosh_cli.coupling.tanks import TankSet
     from slosh_cli.coupling.vessel import params_from_case, peak_frequency
 
     t0 = time.perf_counter()
@@ -313,10 +313,10 @@ def simulate_coupled(
     the DP histories (with thrusters), ``attrs`` and ``setup``; ``keep_states``: also the
     tanks' modal states (η, η̇) at every output row (``tank_states``, per run and component;
     :func:`slosh_cli.coupling.energy.coupled_energy`; the numpy loop). ``compiled``: the
-    kernel's loop (:meth:`slosh_cli.coupling.kernel.Kernel.march`; default: compiled when it
+    kernel's loop (:meth:`slosh_cli.coupling.kernels.step.Kernel.march`; default: compiled when it
     applies)."""
-    from slosh_cli.coupling.dp import _Control, dp_from_case, thrust_load_history
-    from slosh_cli.coupling.kernel import Kernel, n_steps_of
+    from slosh_cli.coupling.kernels.closed_loop import _Control, dp_from_case, thrust_load_history
+    from slosh_cli.coupling.kernels.step import Kernel, n_steps_of
     from slosh_cli.coupling.vessel import environment_loads, split_lf_wf
 
     setup = setup or build_coupled(case, base_dir)
@@ -458,7 +458,7 @@ def simulate_coupled(
 
 
 def _axis_limits(dp):
-    from slosh_cli.coupling.dp import axis_capacity
+    from slosh_cli.coupling.kernels.closed_loop import axis_capacity
 
     return axis_capacity(dp.allocator)
 
@@ -505,7 +505,7 @@ def run_coupled_case(case, out_path, progress=None, *, base_dir=None) -> Path:
     with the linear-validity figures as attributes, ``/vessel/tau_tanks`` and
     ``/coupling/iterations``; attributes of ``/coupling``: coupled, integrator, tolerance,
     iteration statistics, mass bookkeeping. ``progress(step, n_steps)``. Returns the path."""
-    from slosh_cli.coupling.kernel import n_steps_of
+    from slosh_cli.coupling.kernels.step import n_steps_of
     from slosh_cli.coupling.prescribed import HISTORIES as TANK_HISTORIES
     from slosh_cli.coupling.prescribed import write_tank_statics
     from slosh_cli.coupling.ship_run import (

@@ -69,7 +69,7 @@ def energy_matrices(setup) -> dict:
 def coupled_energy(setup, eta, nu, tank_states) -> np.ndarray:
     """E (N,) [J] of a coupled run's rows (module docstring): ship ``eta``, ``nu`` (N × 6;
     linear kinematics, η̇ = ν) and ``tank_states`` per run and component the row arrays of
-    :meth:`slosh_cli.coupling.tanks.TankSet.take` (``eta``, ``v``). Modal tanks only."""
+    :meth:`slosh_cli.coupling.kernels.tank_set.TankSet.take` (``eta``, ``v``). Modal tanks only."""
     mats = energy_matrices(setup)
     M, K = mats["M"], 0.5 * (mats["K"] + mats["K"].T)
     eta = np.asarray(eta, float)

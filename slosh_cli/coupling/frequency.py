@@ -38,7 +38,7 @@ DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 # --------------------------------------------------------------------------- tank coefficients
 def _modal_response(st, omega):
     """diag(1/(λ − ω² + 2iζω_kω)) (n_m,) of a modal component (its stepper ``st``: λ and 2ζω_k of
-    :class:`~slosh_cli.coupling.modal.ModalNewmark`); the zero mode answers 0."""
+    :class:`~slosh_cli.coupling.kernels.modal_newmark.ModalNewmark`); the zero mode answers 0."""
     zero = st.model.zero
     lam = st.lam
     den = lam - omega**2 + 1j * st.two_zw * omega
@@ -458,7 +458,7 @@ def rao_case(case, omega=None, headings_deg=None, base_dir=None, n_omega: int = 
 def _ship_only_setup(case):
     """A :class:`CoupledSetup` of a ship without tanks (coupled = frozen)."""
     from slosh_cli.coupling.coupled import CoupledSetup, integrator_of
-    from slosh_cli.coupling.tanks import TankSet
+    from slosh_cli.coupling.kernels.tank_set import TankSet
     from slosh_cli.coupling.vessel import params_from_case, peak_frequency
 
     p = params_from_case(case, omega_peak=peak_frequency(case))

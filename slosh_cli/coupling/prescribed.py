@@ -1,9 +1,11 @@
 """Time-domain sloshing of tanks under a prescribed support motion (tank-only runs).
 
 Per block of steps: motion (body axes) → q (tank axes, with the gravity term) → per component
-either the exact modal stepper (:mod:`slosh_cli.coupling.modal`, default for incompressible
+either the exact modal stepper (:mod:`slosh_cli.coupling.kernels.modal_newmark`, default for
+incompressible
 liquids with a free surface: vectorised over all free-surface modes, outputs as BLAS-3 products
-of the amplitude histories) or the direct sparse Newmark (:mod:`slosh_cli.coupling.newmark`:
+of the amplitude histories) or the direct sparse Newmark
+(:mod:`slosh_cli.coupling.kernels.direct_newmark`:
 F = B S q, one substitution per step; compressible liquids, full tanks, or ``solver: direct``)
 → the derived quantities of :mod:`slosh_cli.tank.response`. The two solvers give the same
 discrete answer to round-off (docs/tank_response.md §3). Outputs leave in blocks of ``chunk``
@@ -18,8 +20,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from slosh_cli.coupling.modal import History, ModalNewmark
-from slosh_cli.coupling.newmark import Newmark, State
+from slosh_cli.coupling.kernels.direct_newmark import Newmark, State
+from slosh_cli.coupling.kernels.modal_newmark import History, ModalNewmark
 from slosh_cli.errors import SloshInputError
 from slosh_cli.tank import modal as tank_modal
 from slosh_cli.tank import response as rsp

@@ -2,7 +2,8 @@
 
 :func:`run_ship_case` runs the vessel model of a case with no tanks — open loop
 (:func:`slosh_cli.coupling.vessel.simulate_vessel`) or, with ``thrusters.enabled``, in closed loop
-with the DP controller (:func:`slosh_cli.coupling.dp.simulate_dp`) — and writes the histories
+with the DP controller (:func:`slosh_cli.coupling.kernels.closed_loop.simulate_dp`) — and writes
+the histories
 through :class:`slosh_cli.io.hdf5.ResultWriter` (temporary name → ``<case>.h5`` when complete;
 an interrupted or failed run leaves ``<case>.incomplete.h5`` with ``status = "incomplete"``).
 Both models return whole histories — motions, LF/WF split and the environment loads they
@@ -176,7 +177,7 @@ def run_ship_case(
 
             H = simulate_vessel(case, cb, base_dir=base_dir)
         else:
-            from slosh_cli.coupling.dp import simulate_dp
+            from slosh_cli.coupling.kernels.closed_loop import simulate_dp
 
             H = simulate_dp(case, progress=cb, base_dir=base_dir)
         rows = {f"vessel/{k}": H[k] for k in VESSEL_KEYS if k in H}

@@ -95,9 +95,9 @@ def integrate(
 # --------------------------------------------------------------------------- fast fixed step
 def discretise(A: np.ndarray, B: np.ndarray, dt: float):
     """Exponential discretisation (Φ, Γ₀, Γ₁) of ẋ = A x + B u with first-order hold:
-    x₁ = Φ x₀ + Γ₀ u₀ + Γ₁ (u₁ − u₀) (:func:`slosh_cli.coupling.kernel.discretise` returns the
+    x₁ = Φ x₀ + Γ₀ u₀ + Γ₁ (u₁ − u₀) (:func:`slosh_cli.coupling.kernels.step.discretise` returns the
     same as (Φ, Γ₀ − Γ₁, Γ₁))."""
-    from slosh_cli.coupling.kernel import discretise as _disc
+    from slosh_cli.coupling.kernels.step import discretise as _disc
 
     Phi, P, Q = _disc(A, B, dt, "exponential")
     return Phi, P + Q, Q
@@ -106,8 +106,9 @@ def discretise(A: np.ndarray, B: np.ndarray, dt: float):
 def nonlinear_function(p: VesselParams):
     """``g(x12, vc, bc, vw, bw, wf) -> list`` of 12 floats: the model's nonlinear input
     [J(η)ν − ν, τ_nl] (:func:`slosh_cli.vessel.model.nonlinear_input`) for the kernel — the
-    compiled implementation :func:`slosh_cli.coupling.compiled.nonlinear`, called from Python."""
-    from slosh_cli.coupling.compiled import nonlinear_function as compiled
+    compiled implementation :func:`slosh_cli.coupling.kernels.compiled.nonlinear`, called from
+    Python."""
+    from slosh_cli.coupling.kernels.compiled import nonlinear_function as compiled
 
     return compiled(p)
 
@@ -179,7 +180,7 @@ def integrate_fast(
     method: str = "exponential",
 ):
     """Fixed-step integration of the model of :func:`rhs` by the vessel kernel
-    (:class:`slosh_cli.coupling.kernel.Kernel`: linear part discretised exactly once —
+    (:class:`slosh_cli.coupling.kernels.step.Kernel`: linear part discretised exactly once —
     ``method`` "exponential", first-order hold on the inputs — nonlinear terms iterated to the
     kernel's relative tolerance).
 
@@ -193,7 +194,7 @@ def integrate_fast(
     Returns (t (N,), x (N, 12) = [η, ν], xdot (N, 12), x_lin (N, 12) or None) at every
     ``output_every``-th step; xdot = rhs at the stored state (ν̇ = ``xdot[:, 6:12]``). The
     memory states are not returned (their force is in ν̇)."""
-    from slosh_cli.coupling.kernel import Kernel
+    from slosh_cli.coupling.kernels.step import Kernel
 
     k = Kernel(p, dt, method)
     r = k.march(x0, n_steps, tau=tau, tau_wf=tau_linear, env=env, output_every=output_every,
@@ -205,9 +206,9 @@ def linear_response(p: VesselParams, dt: float, tau: np.ndarray, chunk: int = 40
     """Response from rest of the linear part of the model alone (:func:`linear_system`:
     η̇ = ν, mass, damping, restoring, memory; no nonlinear input) to the load table ``tau``
     (N, 6) [N, N m] on the grid k dt, first-order hold — the WF run (exponential
-    discretisation of :func:`slosh_cli.coupling.kernel.discretise`). Returns (N, 12) =
+    discretisation of :func:`slosh_cli.coupling.kernels.step.discretise`). Returns (N, 12) =
     [η_w, ν_w] (memory states not kept)."""
-    from slosh_cli.coupling.kernel import linear_step
+    from slosh_cli.coupling.kernels.step import linear_step
 
     ls = linear_step(p, dt, "exponential")
     N = tau.shape[0]

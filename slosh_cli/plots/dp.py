@@ -1,5 +1,6 @@
 """DP plots (PNG, Agg): position footprint (x–y) and heading, thrust use against the limits.
-Input: the histories of :func:`slosh_cli.coupling.dp.simulate_dp` (a dict of arrays)."""
+Input: the histories of :func:`slosh_cli.coupling.kernels.closed_loop.simulate_dp` (a dict of
+arrays)."""
 
 from __future__ import annotations
 

@@ -39,7 +39,8 @@ the case in a temporary folder of their own and send the file back with the reco
 workers with ``--nthreads 1`` (one case per process; the cases of one process are run one at a
 time in any case).
 
-**Numba.** The compiled vessel kernel (:mod:`slosh_cli.coupling.compiled`) caches its machine
+**Numba.** The compiled vessel kernel (:mod:`slosh_cli.coupling.kernels.compiled`) caches its
+machine
 code in ``__pycache__``. Workers started together on a cold cache would each compile it (about
 20 s) and write the cache at the same time. So the parent first runs, for each run kind of the
 sweep that uses the kernel (ship-only, DP, coupled), the first case of that kind shortened to a

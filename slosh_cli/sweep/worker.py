@@ -4,7 +4,7 @@ worker starts without importing them again (about 2.5 s on the reference machine
 
 import slosh_cli.config.checks  # noqa: F401
 import slosh_cli.coupling.coupled  # noqa: F401
-import slosh_cli.coupling.dp  # noqa: F401
+import slosh_cli.coupling.kernels.closed_loop  # noqa: F401
 import slosh_cli.coupling.prescribed  # noqa: F401
 import slosh_cli.coupling.runner  # noqa: F401
 import slosh_cli.coupling.ship_run  # noqa: F401

@@ -443,7 +443,7 @@ def _check_dp(path, case, tmp_path):
     """DP station keeping over the shortened run: every unit within its thrust limit; the ship
     within 2 m and 3° of the set-point during the start (measured 1.7 m, 1.5° while the integral
     action builds up) and, over the second half, within the criteria of the hour-long slow test
-    in tests/coupling/test_dp_closed_loop.py (mean distance < 1 m, mean |ψ| < 1°; measured
+    in tests/coupling/kernels/test_closed_loop.py (mean distance < 1 m, mean |ψ| < 1°; measured
     0.79 m, 0.56°); the thrusters push against the environment: the mean delivered sway force
     over the second half is negative (the case's loads travel towards +y; measured −1.2e5 N)."""
     r = _run_ship(case, tmp_path)

@@ -15,7 +15,7 @@ from scipy.linalg import eigh
 from slosh_cli.config import Case, validate
 from slosh_cli.coupling.coupled import build_coupled, simulate_coupled
 from slosh_cli.coupling.energy import coupled_energy, energy_matrices
-from slosh_cli.coupling.kernel import Kernel
+from slosh_cli.coupling.kernels.step import Kernel
 
 G = 9.81
 RHO = 1000.0

@@ -182,8 +182,8 @@ def test_dp_run_writes_thruster_histories_within_limits(tmp_path):
 def test_dp_run_in_a_sea_writes_the_loads_the_closed_loop_applied(tmp_path):
     """A DP run in the baseline sea writes simulate_dp's own histories: the ramped wave loads
     (zero at t = 0), wind and current, the LF/WF split and the integrator attributes — nothing
-    rebuilt afterwards (the WF part itself: tests/coupling/test_dp_closed_loop.py)."""
-    from slosh_cli.coupling.dp import simulate_dp
+    rebuilt afterwards (the WF part itself: tests/coupling/kernels/test_closed_loop.py)."""
+    from slosh_cli.coupling.kernels.closed_loop import simulate_dp
 
     d = yaml.safe_load((CASES / "dp_thrusters_on.yaml").read_text())
     d["simulation"]["duration"] = 12.0

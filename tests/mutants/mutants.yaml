@@ -12,19 +12,19 @@
   original: "Ball = np.vstack([f.assemble(fb_all) for f in _RIGID])"
   replacement: "Ball = np.vstack([f.assemble(fb_all) for f in _RIGID]) * np.array([1.0, 1.0, 1.0, -1.0, 1.0, 1.0])[:, None]"
   physics: "sign of B's column 3 alone (not the wall loads L): the roll-acceleration forcing −ρ ∮ N (x × n)_x dΓ (paper eq. 8)"
-  tests: [tests/tank/test_response.py, tests/tank/test_modal.py, tests/coupling/test_modal.py]
+  tests: [tests/tank/test_response.py, tests/tank/test_modal.py, tests/coupling/kernels/test_modal_newmark.py]
 - name: fem-B-rot-y
   file: slosh_cli/fem/assembly.py
   original: "Ball = np.vstack([f.assemble(fb_all) for f in _RIGID])"
   replacement: "Ball = np.vstack([f.assemble(fb_all) for f in _RIGID]) * np.array([1.0, 1.0, 1.0, 1.0, -1.0, 1.0])[:, None]"
   physics: "sign of B's column 4 alone (not the wall loads L): the pitch-acceleration forcing −ρ ∮ N (x × n)_y dΓ (paper eq. 8)"
-  tests: [tests/tank/test_response.py, tests/tank/test_modal.py, tests/coupling/test_modal.py]
+  tests: [tests/tank/test_response.py, tests/tank/test_modal.py, tests/coupling/kernels/test_modal_newmark.py]
 - name: fem-B-rot-z
   file: slosh_cli/fem/assembly.py
   original: "Ball = np.vstack([f.assemble(fb_all) for f in _RIGID])"
   replacement: "Ball = np.vstack([f.assemble(fb_all) for f in _RIGID]) * np.array([1.0, 1.0, 1.0, 1.0, 1.0, -1.0])[:, None]"
   physics: "sign of B's column 5 alone (not the wall loads L): the yaw-acceleration forcing −ρ ∮ N (x × n)_z dΓ (paper eq. 8)"
-  tests: [tests/tank/test_response.py, tests/tank/test_modal.py, tests/coupling/test_modal.py]
+  tests: [tests/tank/test_response.py, tests/tank/test_modal.py, tests/coupling/kernels/test_modal_newmark.py]
 - name: fem-forms-rot-x
   file: slosh_cli/fem/assembly.py
   original: "forms.append(LinearForm(lambda v, w: v * (w.x[1] * w.n[2] - w.x[2] * w.n[1])))"
@@ -42,7 +42,7 @@
   original: "B_all = -rho * _rigid_rows(fb_all, m, n_all).T"
   replacement: "B_all = -2.0 * rho * _rigid_rows(fb_all, m, n_all).T"
   physics: "factor ρ of the forcing of a tank of revolution (harmonic m; ∂p/∂n = −ρ a·n)"
-  tests: [tests/fem/test_axisym.py, tests/coupling/test_modal.py]
+  tests: [tests/fem/test_axisym.py, tests/coupling/kernels/test_modal_newmark.py]
 - name: response-m1-sin-roll
   file: slosh_cli/tank/response.py
   original: "S[0, 1], S[4, 3] = 1.0, -1.0"
@@ -196,7 +196,7 @@
   original: "out[..., 1] = -0.5 * rho * c_y * draught * i0"
   replacement: "out[..., 1] = 0.5 * rho * c_y * draught * i0"
   physics: "cross-flow sway drag −½ ρ c_y T ∫ |v + x r| (v + x r) dx (Faltinsen 1990 ch. 5)"
-  tests: [tests/environment/test_current.py, tests/coupling/test_dp_closed_loop.py]
+  tests: [tests/environment/test_current.py, tests/coupling/kernels/test_closed_loop.py]
 
 # ------------------------------------------------------------------ thrusters, allocation, DP
 - name: allocation-arm-ly
@@ -222,13 +222,13 @@
   original: "K -= lz * fy"
   replacement: "K += lz * fy"
   physics: "roll moment −Σ l_z Y of thrusts acting below CO (r × f, body axes z down)"
-  tests: [tests/vessel/test_thrusters.py, tests/coupling/test_dp_closed_loop.py]
+  tests: [tests/vessel/test_thrusters.py, tests/coupling/kernels/test_closed_loop.py]
 - name: dp-kp-sign
   file: slosh_cli/vessel/dp.py
   original: "K = np.hstack([-np.asarray(g.Kp, float), -Kd,"
   replacement: "K = np.hstack([np.asarray(g.Kp, float), -Kd,"
   physics: "proportional action τ = −K_p e of the DP controller (Fossen 2011 §12.2)"
-  tests: [tests/vessel/test_dp.py, tests/coupling/test_dp_closed_loop.py]
+  tests: [tests/vessel/test_dp.py, tests/coupling/kernels/test_closed_loop.py]
 
 # ------------------------------------------------------------------ ship–tank coupling
 - name: coupling-lever-arm
@@ -268,13 +268,13 @@
   physics: "the liquid's frozen mass taken out of the loaded ship (dry ship = loaded − liquids)"
   tests: [tests/coupling/test_coupled.py]
 - name: coupling-newmark-D
-  file: slosh_cli/coupling/tanks.py
+  file: slosh_cli/coupling/kernels/tank_set.py
   original: "self.D = 1.0 / (1.0 + z * om * dt + b * lam)"
   replacement: "self.D = 1.0 / (1.0 + z * om * dt + 2.0 * b * lam)"
   physics: "the Newmark factor 1/(1 + ζωΔt + βΔt²λ) of the modal tanks inside the coupled step"
   tests: [tests/coupling/test_coupled.py]
 - name: coupling-closure-sign
-  file: slosh_cli/coupling/kernel.py
+  file: slosh_cli/coupling/kernels/step.py
   original: "Kmat = np.eye(6) - T.M_a @ (A6 @ Q_tau + Minv) - T.M_x @ Q_tau"
   replacement: "Kmat = np.eye(6) + T.M_a @ (A6 @ Q_tau + Minv) - T.M_x @ Q_tau"
   physics: "the implicit liquid inertia in the monolithic ship–tank step (the added-mass term of the 6 × 6 closure)"
@@ -286,11 +286,11 @@
   physics: "sign of the tanks' load H(ω) in the coupled impedance of slosh rao"
   tests: [tests/coupling/test_frequency.py]
 - name: coupling-compiled-modal-update
-  file: slosh_cli/coupling/compiled.py
+  file: slosh_cli/coupling/kernels/compiled.py
   original: "a1 = D[kk] * (f - L[kk] * ES[kk] - Z[kk] * VS[kk])"
   replacement: "a1 = D[kk] * (f + L[kk] * ES[kk] - Z[kk] * VS[kk])"
   physics: "sign of the modal stiffness in the compiled kernel's Newmark update of the tanks"
-  tests: [tests/coupling/test_compiled.py]
+  tests: [tests/coupling/kernels/test_compiled.py]
 - name: waves-follow-mirror
   file: slosh_cli/vessel/wave_loads.py
   original: "mirror = np.where((b < 0)[:, None], MIRROR[None, :], 1.0)  # F(−β) = S F(β)"

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from slosh_cli.coupling.newmark import static_pressure
+from slosh_cli.coupling.kernels.direct_newmark import static_pressure
 from slosh_cli.coupling.prescribed import prepare, simulate
 from slosh_cli.tank import response as rsp
 from slosh_cli.tank.motion import Harmonic

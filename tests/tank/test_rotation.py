@@ -265,8 +265,8 @@ def test_rect_yaw_from_rest_follows_odd_odd_modes(position, ratio):
     sway. Mesh W/20: the corner elevation is the most mesh-sensitive output (measured 1.79 %,
     2.18 %, 0.81 % in the three cases; 1.2 %, 1.4 % for the centred ones at W/26; the moments
     ≤ 1.14 %). Modal solver only: the direct one gives the same discrete answer
-    (tests/coupling/test_modal.py, yaw included) and would take ≈ 10 s of CPU on this
-    18 000-DOF mesh."""
+    (tests/coupling/kernels/test_modal_newmark.py, yaw included) and would take ≈ 10 s of CPU on
+    this 18 000-DOF mesh."""
     m = _yaw_tank(position)
     w = 2 * np.pi / (ratio * T11)
     dt = T11 / 200

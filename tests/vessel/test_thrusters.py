@@ -104,7 +104,7 @@ def test_consistency_per_step_float_methods_equal_the_array_methods():
     """Consistency test (compares two implementations): the closed loop's plain-float actuator
     path (commands, lag, rate limit, thrust, 6-DOF load) gives the numbers of the array methods;
     the roll moment of the 6-DOF load also against the force relation about CO written out."""
-    from slosh_cli.coupling.dp import thrust_load_history
+    from slosh_cli.coupling.kernels.closed_loop import thrust_load_history
 
     units = [unit(kind="tunnel", position=[30.0, 0.0, 3.0], max_thrust=1.5e5),
              unit(kind="azimuth", position=[-37.8, 5.0, 4.0], max_thrust=3e5,

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from slosh_cli.coupling.kernel import Kernel
+from slosh_cli.coupling.kernels.step import Kernel
 from slosh_cli.environment.waves import realise_sea, regular_wave
 from slosh_cli.vessel.hydro.database import load_database
 from slosh_cli.vessel.model import params_from_database, wave_loads
@@ -93,7 +93,7 @@ def test_dp_run_holding_its_heading_is_unchanged_by_following_loads():
     from pathlib import Path
 
     from slosh_cli.config.loader import load_case
-    from slosh_cli.coupling.dp import simulate_dp
+    from slosh_cli.coupling.kernels.closed_loop import simulate_dp
 
     case = load_case(Path(__file__).resolve().parents[2] / "cases" / "dp_thrusters_on.yaml")
     fol = simulate_dp(case, duration=600.0)

@@ -9,7 +9,12 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from slosh_cli.coupling.dp import build_dp, run_closed_loop, run_closed_loop_rk4, simulate_dp
+from slosh_cli.coupling.kernels.closed_loop import (
+    build_dp,
+    run_closed_loop,
+    run_closed_loop_rk4,
+    simulate_dp,
+)
 from slosh_cli.environment.current import current_load
 from slosh_cli.vessel.dp import mass_damping_3dof, natural_from_bandwidth
 from slosh_cli.vessel.hydro.database import load_database

@@ -29,7 +29,7 @@ sensitivity X_g (g_new − g_used) — until the correction is below ``rtol`` of
 Tanks (monolithic coupling)
 ---------------------------
 The tank loads are affine in the ship's acceleration and displacement at the new time level
-(the tank model is linear; :mod:`slosh_cli.coupling.tanks`):
+(the tank model is linear; :mod:`slosh_cli.coupling.kernels.tank_set`):
 
     τ_T,n+1 = τ0 + M_a ν̇_{n+1} + M_x x_{n+1},   ν̇_{n+1} = A_ν x_{n+1} + B_ν (u_{n+1} + [0; w_n]),
 
@@ -176,8 +176,8 @@ class Kernel:
 
     ``p``: :class:`~slosh_cli.vessel.model.VesselParams`; ``dt`` [s]; ``method``:
     "exponential" or "trapezoidal"; ``tanks``: a closure (:class:`NoTanks`, or
-    :class:`slosh_cli.coupling.tanks.TankSet`); ``rtol``: relative tolerance of the nonlinear
-    iteration; ``max_iter``: its bound (a step that does not converge is counted in
+    :class:`slosh_cli.coupling.kernels.tank_set.TankSet`); ``rtol``: relative tolerance of the
+    nonlinear iteration; ``max_iter``: its bound (a step that does not converge is counted in
     ``stats["unconverged"]``)."""
 
     def __init__(self, p, dt: float, method: str = "exponential", tanks=None,
@@ -219,7 +219,7 @@ class Kernel:
     def compilable(self, controller=None, waves=None) -> bool:
         """Whether the compiled loop applies: numba importable, no controller (DP runs step a
         Python controller), modal tanks only, per-step waves (if any) from a WaveLoadTable."""
-        from slosh_cli.coupling import compiled as cm
+        from slosh_cli.coupling.kernels import compiled as cm
         from slosh_cli.vessel.wave_loads import WaveLoadTable
 
         if not cm.AVAILABLE or controller is not None:
@@ -233,10 +233,10 @@ class Kernel:
 
     def _march_compiled(self, st, n_steps, ncol, tau, tau_wf, env, waves, output_every,
                         progress, on_block, block, counters):  # fmt: skip
-        """The step loop of :meth:`march` by :func:`slosh_cli.coupling.compiled._march`, in
+        """The step loop of :meth:`march` by :func:`slosh_cli.coupling.kernels.compiled._march`, in
         blocks of output rows (``on_block`` between them); states in ``st`` (arrays)."""
-        from slosh_cli.coupling import compiled as cm
-        from slosh_cli.coupling.newmark import BETA
+        from slosh_cli.coupling.kernels import compiled as cm
+        from slosh_cli.coupling.kernels.direct_newmark import BETA
 
         ls, T = self.ls, self.tanks
         live = self.live
@@ -395,8 +395,8 @@ class Kernel:
         ``on_block(i0, i1)`` is called when output rows i0 … i1 − 1 are complete (at least
         ``block`` rows, and at the end): tanks stream their outputs from there.
         ``progress(fraction)`` every 1 % of the steps (it may raise to abort the run).
-        ``compiled``: the numba step loop of :mod:`slosh_cli.coupling.compiled` (default: when
-        it applies — no controller, modal tanks only, per-step waves from a
+        ``compiled``: the numba step loop of :mod:`slosh_cli.coupling.kernels.compiled` (default:
+        when it applies — no controller, modal tanks only, per-step waves from a
         :class:`~slosh_cli.vessel.wave_loads.WaveLoadTable`); False: this module's numpy loop,
         the reference."""
         ls, T, g = self.ls, self.tanks, self.g

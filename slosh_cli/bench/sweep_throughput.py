@@ -15,7 +15,7 @@ coarser tank mesh (1.5 m) and Hs = 1, 1.5, …, 4.5 m (``--set environment.waves
   a pure-Python loop on 2 processes against 1 (the same 8 pieces of work): the speed-up a
   sweep can reach at best while other work shares the cores.
 
-``python -m slosh_cli.bench_sweep [duration]``.
+``python -m slosh_cli.bench.sweep_throughput [duration]``.
 """
 
 from __future__ import annotations
@@ -105,7 +105,7 @@ def bench_sweep(duration: float = 400.0) -> dict:
             [
                 sys.executable,
                 "-m",
-                "slosh_cli.bench_sweep",
+                "slosh_cli.bench.sweep_throughput",
                 "--sequential",
                 str(case),
                 str(tmp / "seq"),

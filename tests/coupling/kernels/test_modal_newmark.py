@@ -1,4 +1,5 @@
-"""The modal Newmark stepper (slosh_cli.coupling.modal) and its use in prescribed-motion runs:
+"""The modal Newmark stepper (slosh_cli.coupling.kernels.modal_newmark) and its use in
+prescribed-motion runs:
 analytic sway of a rectangular tank and lateral motion of an upright cylinder (J1 modes), free
 decay (energy, period), agreement with the direct sparse Newmark, solver selection."""
 
@@ -9,7 +10,7 @@ import pytest
 import scipy.sparse as sp
 
 from slosh_cli.config.schema import Tank
-from slosh_cli.coupling.modal import ModalNewmark
+from slosh_cli.coupling.kernels.modal_newmark import ModalNewmark
 from slosh_cli.coupling.prescribed import choose_solver, prepare, simulate
 from slosh_cli.errors import SloshInputError
 from slosh_cli.tank import modal as md

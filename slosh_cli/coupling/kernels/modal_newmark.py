@@ -6,7 +6,8 @@ equation per free-surface mode (all modes, or a reduced set with the static resi
 others), ζ the sloshing damping (0 by default). Newmark constant average acceleration
 (β = 1/4, γ = 1/2; Bathe 1996 §9.2.4) applied mode by mode is the same scheme as on the full FE
 system in the coordinates p_s = Φ η (Bathe 1996 §9.3): the trajectories of :class:`ModalNewmark` and
-:class:`slosh_cli.coupling.newmark.Newmark` agree to round-off. Per step, vectorised over modes:
+:class:`slosh_cli.coupling.kernels.direct_newmark.Newmark` agree to round-off. Per step, vectorised
+over modes:
 
     η* = η_n + Δt η̇_n + (½ − β) Δt² η̈_n,   η̇* = η̇_n + (1 − γ) Δt η̈_n,
     η̈_{n+1} = (f_{n+1} − λ η* − 2ζω η̇*) / (1 + γΔt 2ζω + β Δt² λ),
@@ -23,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from slosh_cli.coupling.newmark import BETA, GAMMA
+from slosh_cli.coupling.kernels.direct_newmark import BETA, GAMMA
 from slosh_cli.tank.modal import ModalModel
 
 
@@ -51,14 +52,14 @@ class History:
 
 class ModalNewmark:
     """Newmark stepper of a :class:`ModalModel` at a fixed step ``dt`` [s]; same start/step
-    semantics as :class:`slosh_cli.coupling.newmark.Newmark` (the load is given as the
-    component's rigid accelerations q (6,), F = B q). ``zeta``: the sloshing damping, a fraction
+    semantics as :class:`slosh_cli.coupling.kernels.direct_newmark.Newmark` (the load is given as
+    the component's rigid accelerations q (6,), F = B q). ``zeta``: the sloshing damping, a fraction
     of critical of every sloshing mode (η̈ + 2ζω η̇ + λ η = Γ q; 0: the inviscid model).
 
     The one implementation of the modal recurrence (:meth:`predict`, :meth:`correct`): the
     tank-only runs (:meth:`advance`) and the kernel's tank closure
-    (:class:`slosh_cli.coupling.tanks.TankSet`) step with it; the compiled loop
-    (:mod:`slosh_cli.coupling.compiled`) is checked against it to round-off."""
+    (:class:`slosh_cli.coupling.kernels.tank_set.TankSet`) step with it; the compiled loop
+    (:mod:`slosh_cli.coupling.kernels.compiled`) is checked against it to round-off."""
 
     def __init__(
         self,

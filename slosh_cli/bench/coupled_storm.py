@@ -18,7 +18,7 @@ the tank set-up cache (:mod:`slosh_cli.tank.cache`) in a folder of the benchmark
 4. the cost of the coupling: the coupled hour against the uncoupled one
    (``simulation.coupled: false``) and the ship alone.
 
-``python -m slosh_cli.bench_coupled [hours]`` (default 3).
+``python -m slosh_cli.bench.coupled_storm [hours]`` (default 3).
 """
 
 from __future__ import annotations
@@ -74,7 +74,11 @@ def _run(tmp: Path, name: str, cache: Path, **spec) -> dict:
     arg = json.dumps({"out": str(out), **spec})
     t0 = time.perf_counter()
     done = subprocess.run(
-        [sys.executable, "-c", f"from slosh_cli.bench_coupled import _child; _child({arg!r})"],
+        [
+            sys.executable,
+            "-c",
+            f"from slosh_cli.bench.coupled_storm import _child; _child({arg!r})",
+        ],
         env=env,
         capture_output=True,
         text=True,

@@ -1,5 +1,6 @@
-"""Consistency of the two loops of the vessel kernel (slosh_cli.coupling.compiled vs the numpy
-loop of slosh_cli.coupling.kernel, the reference): the same arithmetic, so the same histories
+"""Consistency of the two loops of the vessel kernel (slosh_cli.coupling.kernels.compiled vs the
+numpy
+loop of slosh_cli.coupling.kernels.step, the reference): the same arithmetic, so the same histories
 to round-off — a ship alone in waves, wind and current, and a ship with two tanks (a box with
 sloshing damping and an upright cylinder: the m = 0 and m = 1 harmonics), with the WF column and
 the per-step wave loads, coupled and uncoupled."""

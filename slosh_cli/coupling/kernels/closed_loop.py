@@ -250,19 +250,19 @@ def run_closed_loop(
     waves=None,
     on_block=None,
 ) -> dict:
-    """Closed-loop run with the vessel kernel (:class:`slosh_cli.coupling.kernel.Kernel`; module
-    docstring): ``tau`` (n_steps + 1, 6) state-independent τ_ext on the step grid k dt (None:
+    """Closed-loop run with the vessel kernel (:class:`slosh_cli.coupling.kernels.step.Kernel`;
+    module docstring): ``tau`` (n_steps + 1, 6) state-independent τ_ext on the step grid k dt (None:
     zero); ``env`` (n_steps + 1, 4) current/wind speed and direction or None;
     ``tau_wf`` (n_steps + 1, 6): the first-order wave loads that drive the kernel's WF column
     (whose velocity ν_WF the LF nonlinear terms exclude); ``waves``: per-step wave loads
     (:meth:`Kernel.march`); ``tanks``: a coupled tank
-    set (:class:`slosh_cli.coupling.tanks.TankSet`); ``dp`` None: no thrusters.
+    set (:class:`slosh_cli.coupling.kernels.tank_set.TankSet`); ``dp`` None: no thrusters.
     ``setpoint_schedule(t)`` overrides ``dp.setpoint``. Returns histories at every
     ``output_every``-th step (SI): ``time``, ``eta``, ``nu``, ``nu_dot`` (the model's ν̇ at the
     stored state with the thrust at that instant); the DP histories of :func:`simulate_dp`;
     ``tau_thrust`` (N, 6) the thrust load at the output instants, body axes about CO; and the
     kernel's ``march`` result under ``"march"``."""
-    from slosh_cli.coupling.kernel import Kernel
+    from slosh_cli.coupling.kernels.step import Kernel
 
     n_out = n_steps // output_every + 1
     ctl = _Control(dp, dt, setpoint_schedule, n_out)

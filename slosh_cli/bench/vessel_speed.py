@@ -8,7 +8,7 @@ step, and the linearity of the cost: the integration wall time to 1 h and to 3 h
 run (from the progress callback), ratio (t_3h / t_1h) / 3 (1.0 = exactly linear). The target is
 under 150 µs per step (Fossen's Python Vehicle Simulator, 3-DOF supply vessel, on this machine).
 
-``python -m slosh_cli.bench_vessel [hours]``.
+``python -m slosh_cli.bench.vessel_speed [hours]``.
 """
 
 from __future__ import annotations

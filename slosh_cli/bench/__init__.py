@@ -45,11 +45,11 @@ def bench_modes() -> None:
 #: ``make bench`` groups: name -> (module, function). Each prints its own figures.
 GROUPS = {
     "modes": (__name__, "bench_modes"),
-    "tank": ("slosh_cli.bench_tank", "bench_tank_response"),
-    "vessel": ("slosh_cli.bench_vessel", "bench_vessel"),
-    "dp": ("slosh_cli.bench_dp", "bench_dp"),
-    "coupled": ("slosh_cli.bench_coupled", "bench_coupled"),
-    "sweep": ("slosh_cli.bench_sweep", "bench_sweep"),
+    "tank": ("slosh_cli.bench.tank_response", "bench_tank_response"),
+    "vessel": ("slosh_cli.bench.vessel_speed", "bench_vessel"),
+    "dp": ("slosh_cli.bench.dp_speed", "bench_dp"),
+    "coupled": ("slosh_cli.bench.coupled_storm", "bench_coupled"),
+    "sweep": ("slosh_cli.bench.sweep_throughput", "bench_sweep"),
 }
 
 

@@ -1,7 +1,7 @@
 """The vessel kernel's step loop compiled with numba (docs/performance.md "Compiled kernel").
 
-The same arithmetic as :meth:`slosh_cli.coupling.kernel.Kernel.march` (its pure-numpy loop is
-the reference; tests/coupling/test_compiled.py holds them equal to round-off): linear step,
+The same arithmetic as :meth:`slosh_cli.coupling.kernels.step.Kernel.march` (its pure-numpy loop is
+the reference; tests/coupling/kernels/test_compiled.py holds them equal to round-off): linear step,
 monolithic tank closure, nonlinear iteration, per-step wave loads at the LF pose, Newmark
 update of every modal tank component — fused into one loop over the steps of a block, with no
 Python between steps. It runs ship-only, coupled and uncoupled runs whose tanks use the modal
@@ -558,7 +558,7 @@ def _march(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb, Kc, 
 
 @njit(cache=True, error_model="numpy")
 def _lf_pose(x, ncol, out):
-    """η_LF = η − η_WF (:func:`slosh_cli.coupling.kernel.lf_pose`)."""
+    """η_LF = η − η_WF (:func:`slosh_cli.coupling.kernels.step.lf_pose`)."""
     for i in range(6):
         out[i] = x[i, 0]
     if ncol < 2:

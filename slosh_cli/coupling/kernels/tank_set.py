@@ -21,7 +21,7 @@ Its load on the ship at t_{n+1} is affine in the component's rigid accelerations
 With q_c = S_c (S_a ν̇ + S_x x) (:func:`slosh_cli.tank.interface.motion_maps`) and the loads turned
 to body axes about CO (:func:`~slosh_cli.tank.interface.load_map`), the sum over tanks is
 τ_T = τ0 + M_a ν̇ + M_x x with CONSTANT 6 × 6 and 6 × n matrices: the kernel solves ship and
-tanks in one linear step (:class:`slosh_cli.coupling.kernel.Kernel`).
+tanks in one linear step (:class:`slosh_cli.coupling.kernels.step.Kernel`).
 
 Sloshing damping ``damping`` ζ (fraction of critical per sloshing mode; 0 = the paper's inviscid
 model) is a modal property: the modal solver only.
@@ -32,8 +32,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from slosh_cli.coupling.modal import History
-from slosh_cli.coupling.newmark import BETA, GAMMA, Newmark
+from slosh_cli.coupling.kernels.direct_newmark import BETA, GAMMA, Newmark
+from slosh_cli.coupling.kernels.modal_newmark import History
 from slosh_cli.coupling.prescribed import derived_rows, field_rows
 from slosh_cli.tank.interface import load_map, motion_maps
 
@@ -42,8 +42,8 @@ _HALF = GAMMA  # γ = 1/2 (the η̇ predictor and corrector weights)
 
 class _Modal:
     """One modal component inside the kernel (module docstring), stepped by its
-    :class:`~slosh_cli.coupling.modal.ModalNewmark` (``predict``, ``correct``). States
-    (n_m × n_col)."""
+    :class:`~slosh_cli.coupling.kernels.modal_newmark.ModalNewmark` (``predict``, ``correct``).
+    States (n_m × n_col)."""
 
     kind = "modal"
 
@@ -323,7 +323,7 @@ class TankSet:
         return all(k.kind == "modal" for *_, comps in self.parts for k in comps)
 
     def pack(self, ncol: int) -> dict:
-        """The flat arrays of every modal component for :mod:`slosh_cli.coupling.compiled`:
+        """The flat arrays of every modal component for :mod:`slosh_cli.coupling.kernels.compiled`:
         mode ranges and owning tank, per-mode Newmark constants, the predictor loads W0, W1
         (tank axes, 6 × modes), the modal forces per tank acceleration (Γ S_c)ᵀ (6 × modes), the
         load sensitivities of each tank (tank axes: M_q S_a, M_q S_x), its load map T_b, its

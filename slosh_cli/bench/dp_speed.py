@@ -1,14 +1,15 @@
 """DP closed-loop speed benchmark (issue 6): one hour of ``cases/dp_thrusters_on.yaml`` —
 supply80 holding position in the paper's baseline sea state (JONSWAP 20 components, wind,
 current), four thruster units, passive observer, Δt = 0.02 s (180 000 steps) — with the
-production closed loop (:func:`slosh_cli.coupling.dp.simulate_dp`, exponential vessel step).
+production closed loop (:func:`slosh_cli.coupling.kernels.closed_loop.simulate_dp`, exponential
+vessel step).
 
 Printed: set-up (database, loads, WF run, matrix exponentials, post-processing), wall time of
 the stepping loop (from the progress callback), µs per step, the share of steps in which the
 allocation needed its linear program (saturation), and the real-time factor (simulated / total
 wall time). Target: ≤ ~150 µs per step.
 
-``python -m slosh_cli.bench_dp [hours]``.
+``python -m slosh_cli.bench.dp_speed [hours]``.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ def bench_dp(hours: float = 1.0, case_path: str | Path = CASE) -> dict:
     """Run the benchmark and print the figures; returns them as a dict (``us_per_step``,
     ``loop_s``, ``setup_s``, ``wall_s``, ``rtf``, ``lp_fraction``, ``n_steps``)."""
     from slosh_cli.config.loader import load_case
-    from slosh_cli.coupling.dp import simulate_dp
+    from slosh_cli.coupling.kernels.closed_loop import simulate_dp
     from slosh_cli.vessel.allocation import Allocator
 
     case = load_case(case_path)
