@@ -217,7 +217,7 @@ def sweep(
 
         for p in plot_sweep(folder / "summary.h5", folder):
             console.print(f"wrote {p}")
-    from slosh_cli.sweep.summary import POINTS_CSV, SUMMARY_CSV, SUMMARY_H5
+    from slosh_cli.sweep.sweep_summary import POINTS_CSV, SUMMARY_CSV, SUMMARY_H5
 
     for n in (SUMMARY_H5, SUMMARY_CSV) + ((POINTS_CSV,) if spec.seeds > 1 else ()):
         console.print(f"wrote {folder / n}")

@@ -16,7 +16,7 @@ several sections, a database or a little physics:
   Ω / (2 arctan(Ω/2)) − 1 ≈ Ω²/12: 0.8 % at 20 steps per period, 3.3 % at 10.
 * **the sea against the vessel database.** The share of the realised wave energy
   (Σ a_j²) above the database's highest frequency — the excitation and drift there are zero
-  (:func:`slosh_cli.vessel.model.excitation_transfer`) — and below its lowest (held at the value
+  (:func:`slosh_cli.vessel.dynamics.excitation_transfer`) — and below its lowest (held at the value
   at ω_min). A warning above 5 %; "zero wave loads" when all of it is outside.
 * **water depth against the draught** (waves in water shallower than the ship's draught:
   refused) and against the database's own water depth (a warning).
@@ -78,7 +78,7 @@ def first_sloshing_period(tank, g: float = G) -> float | None:
 def vessel_natural_periods(case) -> dict[str, float]:
     """Undamped heave, roll and pitch periods [s] of the case's vessel (those that are free):
     ω_n² = C_ii / (M_ii + A_ii(ω_n)) from the database (its stored mass properties;
-    :func:`slosh_cli.vessel.model.natural_frequency`), or the shortest period of the positive
+    :func:`slosh_cli.vessel.dynamics.natural_frequency`), or the shortest period of the positive
     eigenvalues of M⁻¹ K of a lumped vessel (its mass and stiffness matrices, free DOFs only)."""
     v = case.vessel
     names = ("heave", "roll", "pitch")
@@ -98,8 +98,8 @@ def vessel_natural_periods(case) -> dict[str, float]:
         if lam.size:
             out["highest natural mode"] = float(2 * math.pi / math.sqrt(lam.max()))
         return out
+    from slosh_cli.vessel.dynamics import natural_frequency
     from slosh_cli.vessel.hydro.database import load_database
-    from slosh_cli.vessel.model import natural_frequency
 
     db = load_database(v.database)
     for name, i in zip(names, (2, 3, 4), strict=True):

@@ -7,8 +7,8 @@ initial heel (or from ``tanks[i].initial``), the mass bookkeeping (§ below) and
 :class:`slosh_cli.coupling.kernels.tank_set.TankSet` closure. :func:`simulate_coupled` marches
 them with the one vessel kernel (:class:`slosh_cli.coupling.kernels.step.Kernel`; DP through the
 controller of :mod:`slosh_cli.coupling.kernels.closed_loop`) and streams blocks of output rows;
-:func:`run_coupled_case` writes them to one HDF5 file (the vessel group of ship runs, one group per tank as in tank-only runs,
-and ``/coupling``).
+:func:`run_coupled_case` writes them to one HDF5 file (the vessel group of ship runs, one group per
+tank as in tank-only runs, and ``/coupling``).
 
 Mass bookkeeping (docs/coupling.md §4). A database ship's loaded condition includes its cargo
 by default (``vessel.mass_includes_liquids: true``): each tank's liquid — mass, centre of

@@ -134,7 +134,7 @@ def tank_coefficients(responses, omega) -> dict:
 def ship_impedance(p, omega: float) -> np.ndarray:
     """−ω²(M_RB + A(ω)) + iω(B(ω) + B_v + D_L) + G (6 × 6 complex) of vessel parameters ``p``
     (database A, B interpolated at ω; constant A_c, B_c without a database)."""
-    from slosh_cli.vessel.model import interp_matrix
+    from slosh_cli.vessel.dynamics import interp_matrix
 
     if p.db is not None:
         a = interp_matrix(p.db.omega, p.db.added_mass, omega)
@@ -177,7 +177,7 @@ def coupled_raos(setup, omega, headings) -> RAOResult:
     responses per unit wave amplitude: probe elevation [m/m], wall-probe pressure [Pa/m], base
     shear [N/m], overturning moment [N m/m] and the load on the vessel [N/m, N m/m]."""
     from slosh_cli.coupling.coupled import _bookkeeping
-    from slosh_cli.vessel.model import excitation_transfer
+    from slosh_cli.vessel.dynamics import excitation_transfer
 
     p_dry = setup.p if setup.coupled else None
     g = setup.tanks.g
@@ -233,7 +233,7 @@ def natural_frequencies(p, responses, omega_max: float, max_iter: int = 30) -> l
     sloshing modes up to ``omega_max`` (module docstring). Each entry: ``omega``, ``period``,
     ``dominant`` (the ship DOF or tank mode with the largest share of the mode's kinetic
     energy), ``ship_share`` (that share of the ship's DOFs). A(ω) is iterated per mode."""
-    from slosh_cli.vessel.model import interp_matrix
+    from slosh_cli.vessel.dynamics import interp_matrix
 
     free = np.nonzero(p.free)[0]
     cut = 3.0 * omega_max

@@ -26,8 +26,8 @@ from slosh_cli.errors import SloshInputError
 from slosh_cli.tank import modal as tank_modal
 from slosh_cli.tank import response as rsp
 from slosh_cli.tank.cache import build_modal_cached
-from slosh_cli.tank.model import TankModel
 from slosh_cli.tank.motion import Kinematics, PrescribedMotion
+from slosh_cli.tank.tank_model import TankModel
 
 #: Names, units and long names of the per-tank histories (docs/design.md §8).
 HISTORIES = {
@@ -607,8 +607,8 @@ def case_runs(
     modal solver only) and reduced model (``tanks[i].modes``, modal solver only). Raises
     :class:`SloshInputError` with the case path of what does not apply."""
     from slosh_cli.mesh.estimate import check_case
-    from slosh_cli.tank.model import build_tank
     from slosh_cli.tank.motion import motion_of
+    from slosh_cli.tank.tank_model import build_tank
 
     if not vessel:
         check_case(case)  # sizes, memory, initial.mode, output size: exit 2 before allocating

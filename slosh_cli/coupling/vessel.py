@@ -1,6 +1,6 @@
 """Ship-only time integration (docs/design.md §5; docs/vessel.md).
 
-Two integrators of the same pure model :func:`slosh_cli.vessel.model.rhs`:
+Two integrators of the same pure model :func:`slosh_cli.vessel.dynamics.rhs`:
 
 * :func:`integrate_fast` (used by :func:`simulate_vessel`): the linear part — mass, radiation
   (constant or the whole Cummins state space), damping, restoring — discretised exactly once
@@ -27,7 +27,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from slosh_cli.vessel.model import (
+from slosh_cli.vessel.dynamics import (
     VesselParams,
     current_settings,
     params_from_database,
@@ -105,7 +105,7 @@ def discretise(A: np.ndarray, B: np.ndarray, dt: float):
 
 def nonlinear_function(p: VesselParams):
     """``g(x12, vc, bc, vw, bw, wf) -> list`` of 12 floats: the model's nonlinear input
-    [J(η)ν − ν, τ_nl] (:func:`slosh_cli.vessel.model.nonlinear_input`) for the kernel — the
+    [J(η)ν − ν, τ_nl] (:func:`slosh_cli.vessel.dynamics.nonlinear_input`) for the kernel — the
     compiled implementation :func:`slosh_cli.coupling.kernels.compiled.nonlinear`, called from
     Python."""
     from slosh_cli.coupling.kernels.compiled import nonlinear_function as compiled

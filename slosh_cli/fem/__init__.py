@@ -4,6 +4,6 @@
 (paper eqs. 6–8) and the load F = B q, q the six rigid accelerations of the tank.
 """
 
-from slosh_cli.fem.model import FEModel
+from slosh_cli.fem.fe_model import FEModel
 
 __all__ = ["FEModel"]

@@ -13,7 +13,7 @@ import skfem
 from skfem import BilinearForm, LinearForm
 from skfem.helpers import dot, grad
 
-from slosh_cli.fem.model import FEModel
+from slosh_cli.fem.fe_model import FEModel
 from slosh_cli.mesh import TankMesh
 
 

@@ -29,7 +29,7 @@ import scipy.sparse as sp
 import skfem
 from skfem import BilinearForm, LinearForm
 
-from slosh_cli.fem.model import FEModel
+from slosh_cli.fem.fe_model import FEModel
 from slosh_cli.mesh import TankMesh
 
 

@@ -315,7 +315,7 @@ def compare_files(
 
 
 def _compare_summaries(a: Path, b: Path, rtol: float, atol: float, rep: Report) -> None:
-    from slosh_cli.sweep.summary import read_summary
+    from slosh_cli.sweep.sweep_summary import read_summary
 
     sa, sb = read_summary(a), read_summary(b)
     ia = {h: i for i, h in enumerate(sa["hash"])}
@@ -394,7 +394,7 @@ def compare(a: str | Path, b: str | Path, rtol: float = RTOL, atol: float = ATOL
     case file and the summaries) — ``b`` is the reference. Raises :class:`SloshInputError` for
     a path that is neither, or for a file against a folder."""
     from slosh_cli.sweep.execution import CASES, MANIFEST
-    from slosh_cli.sweep.summary import SUMMARY_H5
+    from slosh_cli.sweep.sweep_summary import SUMMARY_H5
 
     for p, o in ((a, "A"), (b, "B")):
         if not Path(p).exists():
@@ -413,7 +413,7 @@ def compare(a: str | Path, b: str | Path, rtol: float = RTOL, atol: float = ATOL
     for p in (a, b):
         if not (p / MANIFEST).exists():
             raise SloshInputError(f"{p}: not a sweep folder (no {MANIFEST})")
-    from slosh_cli.sweep.summary import read_manifest
+    from slosh_cli.sweep.sweep_summary import read_manifest
 
     ha = {c["hash"] for c in read_manifest(a)["cases"]}
     hb = {c["hash"] for c in read_manifest(b)["cases"]}

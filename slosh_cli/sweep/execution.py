@@ -5,7 +5,7 @@
 writes it, with the swept values in its root attributes ``sweep_*``), ``cases/<hash>.
 incomplete.h5`` (a failed or interrupted case), ``sweep.json`` (the manifest: base case, axes,
 every case with its values), ``sweep.log`` (one line per case run), the summary
-(:mod:`slosh_cli.sweep.summary`) and ``.work/`` (the worker folders). A case runs in its
+(:mod:`slosh_cli.sweep.sweep_summary`) and ``.work/`` (the worker folders). A case runs in its
 worker's own folder ``.work/<host>-<pid>-<thread>/`` and its complete file is then renamed into
 ``cases/`` (``os.replace``, atomic): a file in ``cases/`` named ``<hash>.h5`` is complete, and
 no worker ever sees another's temporary file (``slosh_cli.io.hdf5.clean_stale_tmp`` works per
@@ -672,15 +672,15 @@ def run_sweep(
 ) -> dict:
     """Run the validated ``cases`` (:func:`slosh_cli.sweep.spec.build_cases` of ``spec`` on
     ``base_case``) into the sweep folder ``folder`` and write its summary (module docstring;
-    :func:`slosh_cli.sweep.summary.summarise_sweep`). ``workers``: local processes (default the
-    number of cores); ``scheduler``: a Dask scheduler address instead; ``rao``: run ``slosh
+    :func:`slosh_cli.sweep.sweep_summary.summarise_sweep`). ``workers``: local processes (default
+    the number of cores); ``scheduler``: a Dask scheduler address instead; ``rao``: run ``slosh
     rao`` for every case ({"n_omega", "headings_deg"}) instead of a time-domain run.
     ``on_plan(n_to_run, n_skipped)`` is called once before the runs, ``progress(done, total,
     record)`` after each case. Returns {"summary", "records" (hash → record of the cases run),
     "ran" (their hashes), "skipped" (finished before), "failed" (hashes), "warm_up"
     ({kind: s})}. On KeyboardInterrupt the summary of the finished cases is written first."""
     from slosh_cli.io.outputs import output_folder
-    from slosh_cli.sweep.summary import summarise_sweep, write_manifest
+    from slosh_cli.sweep.sweep_summary import summarise_sweep, write_manifest
 
     folder = output_folder(folder, "-o/--output-dir")
     workers = workers or os.cpu_count() or 1

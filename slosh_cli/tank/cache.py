@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 
-from slosh_cli.fem.model import FEModel
+from slosh_cli.fem.fe_model import FEModel
 
 #: Bump when the stored layout changes.
 FORMAT = 1

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from slosh_cli.tank.model import TankModel
+from slosh_cli.tank.tank_model import TankModel
 from slosh_cli.vessel.kinematics import skew
 
 #: Body → tank axes (its own inverse): π about x.

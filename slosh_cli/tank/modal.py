@@ -68,8 +68,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
+from slosh_cli.fem.fe_model import FEModel
 from slosh_cli.fem.linalg import Factor, nested_dissection
-from slosh_cli.fem.model import FEModel
 
 #: σ = SIGMA_REL · mean(diag K_ss) / mean(diag M_ss): the shift of the trailing-block factor.
 SIGMA_REL = 1e-2

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from slosh_cli.fem.eigen import natural_modes
-from slosh_cli.tank.model import TankModel
+from slosh_cli.tank.tank_model import TankModel
 
 
 @dataclass(frozen=True)

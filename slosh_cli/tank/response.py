@@ -21,8 +21,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from slosh_cli.errors import SloshInputError
-from slosh_cli.fem.model import FEModel
-from slosh_cli.tank.model import TankModel
+from slosh_cli.fem.fe_model import FEModel
+from slosh_cli.tank.tank_model import TankModel
 
 #: Body → tank axes (and back: R is its own inverse).
 R_BODY_TANK = np.diag([1.0, -1.0, -1.0])

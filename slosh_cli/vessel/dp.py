@@ -55,7 +55,7 @@ def natural_from_bandwidth(omega_b, zeta) -> np.ndarray:
 
 def mass_damping_3dof(p, low_frequency: bool = False):
     """3-DOF (surge, sway, yaw) LF inertia M and linear damping D of
-    :class:`slosh_cli.vessel.model.VesselParams` — M_RB + A_c and B_c + B_v + D_L as the model
+    :class:`slosh_cli.vessel.dynamics.VesselParams` — M_RB + A_c and B_c + B_v + D_L as the model
     uses them; ``low_frequency``: added mass and damping of the database at its lowest frequency
     (the ω → 0 limit) instead."""
     ix = np.ix_(DOF3, DOF3)

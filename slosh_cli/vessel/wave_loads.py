@@ -6,7 +6,7 @@ to another heading than the initial one. For each realised component j (frequenc
 direction β_j, amplitude a_j, phase φ_j, wave number k_j) the excitation F(ω_j, β) and drift
 D(ω_j, β) coefficients of the database are tabulated ONCE on the database's headings [0, π];
 a relative heading β in (−π, 0) takes the port–starboard mirror F(−β) = S F(β) (the same linear
-interpolation in heading as :func:`slosh_cli.vessel.model.excitation_transfer`),
+interpolation in heading as :func:`slosh_cli.vessel.dynamics.excitation_transfer`),
 so that a step costs a table look-up and a sum over components:
 
     c_j = a_j exp(i(ω_j t + φ_j − k_j (x cos β_j + y sin β_j))),   β_rel,j = β_j − ψ,
@@ -16,7 +16,7 @@ so that a step costs a table look-up and a sum over components:
 at the LF pose (x, y, ψ) = η_LF: in linear theory the wave-frequency motion responds to the
 loads at the mean pose, it does not move them (Faltinsen 1990 ch. 3). Both are multiplied by
 the start-up ramp. A ship held at its initial heading and position gets exactly the loads of
-:func:`slosh_cli.vessel.model.wave_loads`.
+:func:`slosh_cli.vessel.dynamics.wave_loads`.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from slosh_cli.vessel.model import MIRROR, drift_transfer, excitation_transfer
+from slosh_cli.vessel.dynamics import MIRROR, drift_transfer, excitation_transfer
 
 
 class WaveLoadTable:

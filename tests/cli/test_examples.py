@@ -193,7 +193,7 @@ def _check_modes(path, case, tmp_path):
       highest point where the section is narrower, and the rectangle of the full depth (0.5 %
       slack for the FE's upper-bound error).
     """
-    from slosh_cli.tank.model import build_tank
+    from slosh_cli.tank.tank_model import build_tank
 
     for tank in case.tanks:
         model = build_tank(tank)

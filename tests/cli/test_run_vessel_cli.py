@@ -11,8 +11,8 @@ import numpy as np
 import yaml
 
 from slosh_cli.cli import main
+from slosh_cli.vessel.dynamics import natural_frequency
 from slosh_cli.vessel.hydro.database import load_database
-from slosh_cli.vessel.model import natural_frequency
 
 CASES = Path(__file__).resolve().parents[2] / "cases"
 

@@ -1,6 +1,6 @@
 """Ship-only runs (simulate_vessel, the code under `slosh run`) against references written out in
 the tests from the database arrays and the formulas of docs/vessel.md (tests/vessel/reference.py;
-nothing from slosh_cli.vessel.model):
+nothing from slosh_cli.vessel.dynamics):
 
 * regular-wave RAOs — constant coefficients at ω and the Cummins memory model, seven headings
   including the mirrored ones — against the frequency-domain solution (and the database's own
@@ -22,8 +22,8 @@ import pytest
 from slosh_cli.config import Case, load_case, validate
 from slosh_cli.coupling.vessel import integrate, simulate_vessel, static_balance, tank_liquid_mass
 from slosh_cli.environment.waves import regular_wave
+from slosh_cli.vessel.dynamics import params_from_database, wave_loads
 from slosh_cli.vessel.hydro.database import load_database
-from slosh_cli.vessel.model import params_from_database, wave_loads
 from tests.vessel import reference as ref
 
 OMEGAS = (0.4, 0.55, 0.7, 0.85, 1.0, 1.2)  # rad/s, on the database grid

@@ -96,81 +96,81 @@
 
 # ------------------------------------------------------------------ vessel: restoring, damping
 - name: rhs-restoring-sign
-  file: slosh_cli/vessel/model.py
+  file: slosh_cli/vessel/dynamics.py
   original: "- p.D_nu @ nu_t - p.G @ eta -"
   replacement: "- p.D_nu @ nu_t + p.G @ eta -"
   physics: "hydrostatic restoring −G η in the equations of motion (Fossen 2011 eq. 7.1)"
-  tests: [tests/vessel/test_model.py]
+  tests: [tests/vessel/test_dynamics.py]
 - name: rhs-damping-sign
-  file: slosh_cli/vessel/model.py
+  file: slosh_cli/vessel/dynamics.py
   original: "tau = np.asarray(tau_ext, float) - p.D_nu @ nu_t"
   replacement: "tau = np.asarray(tau_ext, float) + p.D_nu @ nu_t"
   physics: "linear damping −D ν in the equations of motion (Fossen 2011 eq. 7.1)"
-  tests: [tests/vessel/test_model.py]
+  tests: [tests/vessel/test_dynamics.py]
 - name: linear-restoring-sign
-  file: slosh_cli/vessel/model.py
+  file: slosh_cli/vessel/dynamics.py
   original: "A[6:12, :6] = -p.M_inv @ p.G"
   replacement: "A[6:12, :6] = p.M_inv @ p.G"
   physics: "−M⁻¹ G of the linear state-space model (Fossen 2011 §6.1)"
-  tests: [tests/vessel/test_model.py, tests/coupling/test_vessel.py]
+  tests: [tests/vessel/test_dynamics.py, tests/coupling/test_vessel.py]
 - name: linear-damping-DL
-  file: slosh_cli/vessel/model.py
+  file: slosh_cli/vessel/dynamics.py
   original: "A[6:12, 6:12] = -p.M_inv @ (p.D_nu + p.D_L)"
   replacement: "A[6:12, 6:12] = -p.M_inv @ (p.D_nu - p.D_L)"
   physics: "the viscous D_L in the linear model's damping −M⁻¹ (B + B_v + D_L)"
-  tests: [tests/vessel/test_model.py, tests/coupling/test_vessel.py]
+  tests: [tests/vessel/test_dynamics.py, tests/coupling/test_vessel.py]
 - name: D-nu-viscous
-  file: slosh_cli/vessel/model.py
+  file: slosh_cli/vessel/dynamics.py
   original: "self.D_nu = self.B_c + self.B_v"
   replacement: "self.D_nu = self.B_c - self.B_v"
   physics: "the viscous roll damping B_v adds to the radiation damping in D(ν)"
-  tests: [tests/vessel/test_model.py, tests/coupling/test_ship_run.py]
+  tests: [tests/vessel/test_dynamics.py, tests/coupling/test_ship_run.py]
 - name: roll-damping-factor-2
-  file: slosh_cli/vessel/model.py
+  file: slosh_cli/vessel/dynamics.py
   original: "B_v[3, 3] = 2.0 * roll_ratio * math.sqrt((M_RB[3, 3] + a44) * G[3, 3])"
   replacement: "B_v[3, 3] = 1.0 * roll_ratio * math.sqrt((M_RB[3, 3] + a44) * G[3, 3])"
   physics: "critical damping 2 √((I44 + A44) C44) of the viscous roll ratio (Fossen 2011 §4.1)"
-  tests: [tests/vessel/test_model.py, tests/cli/test_examples.py]
+  tests: [tests/vessel/test_dynamics.py, tests/cli/test_examples.py]
 - name: mass-override-gm-shift
-  file: slosh_cli/vessel/model.py
+  file: slosh_cli/vessel/dynamics.py
   original: "G[3, 3] += g * dzg"
   replacement: "G[3, 3] -= g * dzg"
   physics: "C44 changes by g Δ(m z_g) when the mass or COG is overridden (a higher G: smaller GM)"
-  tests: [tests/vessel/test_model.py]
+  tests: [tests/vessel/test_dynamics.py]
 
 # ------------------------------------------------------------------ symmetry
 - name: mirror-sway
-  file: slosh_cli/vessel/model.py
+  file: slosh_cli/vessel/dynamics.py
   original: "MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])"
   replacement: "MIRROR = np.array([1.0, 1.0, 1.0, -1.0, 1.0, -1.0])"
   physics: "port/starboard symmetry F(−β) = S F(β), sway changes sign"
-  tests: [tests/vessel/test_model.py, tests/coupling/test_vessel.py]
+  tests: [tests/vessel/test_dynamics.py, tests/coupling/test_vessel.py]
 - name: mirror-roll
-  file: slosh_cli/vessel/model.py
+  file: slosh_cli/vessel/dynamics.py
   original: "MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])"
   replacement: "MIRROR = np.array([1.0, -1.0, 1.0, 1.0, 1.0, -1.0])"
   physics: "port/starboard symmetry F(−β) = S F(β), roll changes sign"
-  tests: [tests/vessel/test_model.py, tests/coupling/test_vessel.py]
+  tests: [tests/vessel/test_dynamics.py, tests/coupling/test_vessel.py]
 - name: mirror-yaw
-  file: slosh_cli/vessel/model.py
+  file: slosh_cli/vessel/dynamics.py
   original: "MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])"
   replacement: "MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, 1.0])"
   physics: "port/starboard symmetry F(−β) = S F(β), yaw changes sign"
-  tests: [tests/vessel/test_model.py, tests/coupling/test_vessel.py]
+  tests: [tests/vessel/test_dynamics.py, tests/coupling/test_vessel.py]
 
 # ------------------------------------------------------------------ wave excitation
 - name: excitation-phase
-  file: slosh_cli/vessel/model.py
+  file: slosh_cli/vessel/dynamics.py
   original: "F = excitation_transfer(db, waves.omega, beta)"
   replacement: "F = np.conj(excitation_transfer(db, waves.omega, beta))"
   physics: "phase arg F of the first-order excitation (e^{+iωt} convention, Faltinsen 1990 ch. 3)"
-  tests: [tests/coupling/test_vessel.py, tests/vessel/test_model.py]
+  tests: [tests/coupling/test_vessel.py, tests/vessel/test_dynamics.py]
 - name: drift-sign
-  file: slosh_cli/vessel/model.py
+  file: slosh_cli/vessel/dynamics.py
   original: "return r[:, :6], (Pt * np.conj(Qt)).real"
   replacement: "return r[:, :6], -(Pt * np.conj(Qt)).real"
   physics: "sign of Newman's mean drift load Σ a_j² D_j (Faltinsen 1990 §5.6)"
-  tests: [tests/coupling/test_vessel.py, tests/vessel/test_model.py, tests/coupling/test_ship_run.py]
+  tests: [tests/coupling/test_vessel.py, tests/vessel/test_dynamics.py, tests/coupling/test_ship_run.py]
 
 # ------------------------------------------------------------------ wind and current
 - name: wind-sway-sign

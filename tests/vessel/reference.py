@@ -1,7 +1,7 @@
 """Reference solutions of the linear vessel equations, written out here from the arrays of the
 hydrodynamic database alone (``omega``, ``heading``, ``added_mass``, ``radiation_damping``,
 ``hydrostatic_stiffness``, ``rigid_body_mass``, ``excitation_force``) and the formulas of
-docs/vessel.md — nothing from :mod:`slosh_cli.vessel.model` or :mod:`slosh_cli.coupling`, so that
+docs/vessel.md — nothing from :mod:`slosh_cli.vessel.dynamics` or :mod:`slosh_cli.coupling`, so that
 the model can be checked against them (docs/validation.md, "Vessel").
 
 Frequency domain (e^{+iωt}, unit wave amplitude at CO; the linear part of Fossen 2011 eq. 5.61

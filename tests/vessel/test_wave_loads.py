@@ -11,8 +11,8 @@ import pytest
 
 from slosh_cli.coupling.kernels.step import Kernel
 from slosh_cli.environment.waves import realise_sea, regular_wave
+from slosh_cli.vessel.dynamics import params_from_database, wave_loads
 from slosh_cli.vessel.hydro.database import load_database
-from slosh_cli.vessel.model import params_from_database, wave_loads
 from slosh_cli.vessel.wave_loads import WaveLoadTable
 from tests.vessel import reference as ref
 

@@ -7,7 +7,7 @@
 4. allocation → unit thrust and angle commands → rpm/pitch commands;
 5. thruster actuators advanced over Δt (first-order lag, azimuth rate limit); the delivered
    force over the step is the mean of its values at the step ends;
-6. vessel: one step of the model of :func:`slosh_cli.vessel.model.rhs` with
+6. vessel: one step of the model of :func:`slosh_cli.vessel.dynamics.rhs` with
    τ_ext = τ_env + τ_thr (τ_thr held over the step); the observer advanced with y and the
    delivered τ.
 
@@ -48,7 +48,7 @@ from slosh_cli.vessel.dp import (
     mass_damping_3dof,
     observer_gains,
 )
-from slosh_cli.vessel.model import VesselParams, rhs
+from slosh_cli.vessel.dynamics import VesselParams, rhs
 from slosh_cli.vessel.thrusters import ThrusterSystem, unit_from_config
 
 

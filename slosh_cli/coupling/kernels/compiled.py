@@ -8,7 +8,7 @@ Python between steps. It runs ship-only, coupled and uncoupled runs whose tanks 
 solver; DP (a Python controller) and directly-solved tanks take the reference loop.
 
 :func:`nonlinear` is THE compiled implementation of the model's nonlinear input
-u_nl = [J(η)ν − ν, τ_nl] (:func:`slosh_cli.vessel.model.nonlinear_input`, its numpy
+u_nl = [J(η)ν − ν, τ_nl] (:func:`slosh_cli.vessel.dynamics.nonlinear_input`, its numpy
 reference): Coriolis–centripetal terms (Fossen 2011 eq. 3.56 form) on ν_LF and ν_r,LF, current
 cross-flow drag (Faltinsen 1990 ch. 5), Blendermann (1994) wind loads, D_L ν_c, quadratic roll
 damping, and the zyx kinematics (Fossen 2011 eqs. 2.18, 2.28). Its parameters are packed by
@@ -46,7 +46,7 @@ def pack_nonlinear(p) -> np.ndarray:
     D_L on ν_c, b44q [N m s²/rad²]), M_RB and A_cor (6 × 6, row-major), the first two columns of
     D_L, the current coefficients (−½ρ c_x A_F, −½ρ c_y A_L/L, L) and the wind data (A_F, A_L,
     L_oa, ρ_air, s_L/L, h_L, A_F/A_L, CD_t, CD_lAF(0), CD_lAF(π), δ, κ) of ``p``
-    (:class:`slosh_cli.vessel.model.VesselParams`)."""
+    (:class:`slosh_cli.vessel.dynamics.VesselParams`)."""
     from slosh_cli.environment.wind import OFFSHORE_SUPPLY_VESSEL
 
     v = np.zeros(_SIZE)

@@ -29,8 +29,8 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from slosh_cli.fem.fe_model import FEModel
 from slosh_cli.fem.linalg import Factor
-from slosh_cli.fem.model import FEModel
 
 BETA = 0.25
 GAMMA = 0.5

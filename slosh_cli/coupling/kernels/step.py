@@ -5,8 +5,8 @@ Every vessel run — ship-only, DP, coupled ship–tank, uncoupled — goes thro
 
 Linear part and inputs
 ----------------------
-The model of :func:`slosh_cli.vessel.model.rhs` is split as ẋ = A x + B u
-(:func:`~slosh_cli.vessel.model.linear_system`: mass, radiation incl. the Cummins memory state
+The model of :func:`slosh_cli.vessel.dynamics.rhs` is split as ẋ = A x + B u
+(:func:`~slosh_cli.vessel.dynamics.linear_system`: mass, radiation incl. the Cummins memory state
 space, damping, restoring) with the input u = [J(η)ν − ν, τ] (12): kinematic remainder and the
 total load τ = τ_env + τ_nl + τ_tanks. For the fixed step Δt the linear part is discretised once,
 
@@ -115,7 +115,7 @@ def discretise(A: np.ndarray, B: np.ndarray, dt: float, method: str = "exponenti
 
 def linear_step(p, dt: float, method: str = "exponential") -> LinearStep:
     """:class:`LinearStep` of the vessel parameters ``p`` (:class:`VesselParams`)."""
-    from slosh_cli.vessel.model import linear_system
+    from slosh_cli.vessel.dynamics import linear_system
 
     A, B = linear_system(p)
     Phi, P, Q = discretise(A, B, dt, method)
@@ -174,7 +174,7 @@ class MarchResult:
 class Kernel:
     """One time-stepping kernel for the vessel (module docstring).
 
-    ``p``: :class:`~slosh_cli.vessel.model.VesselParams`; ``dt`` [s]; ``method``:
+    ``p``: :class:`~slosh_cli.vessel.dynamics.VesselParams`; ``dt`` [s]; ``method``:
     "exponential" or "trapezoidal"; ``tanks``: a closure (:class:`NoTanks`, or
     :class:`slosh_cli.coupling.kernels.tank_set.TankSet`); ``rtol``: relative tolerance of the
     nonlinear iteration; ``max_iter``: its bound (a step that does not converge is counted in
@@ -584,7 +584,7 @@ def _compiled_step_inputs(kernel, state, n_steps, ncol, tau, tau_wf, env, waves)
         wv = (False, z, z, z, z, z, z, z, np.zeros(2), np.zeros((2, 0, 6)), np.zeros((2, 0, 6)),
               np.zeros((2, 0, 6)), False, np.ones(6), np.zeros(n_steps + 1))  # fmt: skip
     else:
-        from slosh_cli.vessel.model import MIRROR
+        from slosh_cli.vessel.dynamics import MIRROR
 
         wv = (True, waves.beta, waves.omega, waves.k, waves.cb, waves.sb,
               np.ascontiguousarray(waves.a.real), np.ascontiguousarray(waves.a.imag),

@@ -17,8 +17,8 @@ from slosh_cli.coupling.kernels.closed_loop import (
 )
 from slosh_cli.environment.current import current_load
 from slosh_cli.vessel.dp import mass_damping_3dof, natural_from_bandwidth
+from slosh_cli.vessel.dynamics import params_from_database
 from slosh_cli.vessel.hydro.database import load_database
-from slosh_cli.vessel.model import params_from_database
 from tests.vessel import reference
 
 CASES = Path(__file__).resolve().parents[2] / "cases"
@@ -209,7 +209,7 @@ def test_environment_loads_start_with_the_ramp_and_outputs_are_the_applied_loads
     assert np.all(H["tau_wave1"][0] == 0.0) and np.all(H["tau_wind"][0] == 0.0)
     # the ramp factor is in the applied loads: τ1 / r is the full-amplitude load
     from slosh_cli.environment.waves import waves_from_config
-    from slosh_cli.vessel.model import wave_loads
+    from slosh_cli.vessel.dynamics import wave_loads
 
     waves = waves_from_config(on.environment.waves, on.simulation.seed, heading=0.0)
     full, _ = wave_loads(t, load_database("supply80"), waves, 0.0)

@@ -9,7 +9,7 @@ import scipy.sparse as sp
 from slosh_cli.config.schema import Tank
 from slosh_cli.coupling.kernels.direct_newmark import Newmark, static_pressure
 from slosh_cli.coupling.prescribed import prepare, simulate
-from slosh_cli.fem.model import FEModel
+from slosh_cli.fem.fe_model import FEModel
 from slosh_cli.tank import build_tank, tank_modes
 from slosh_cli.tank import response as rsp
 from slosh_cli.tank.motion import Harmonic

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from slosh_cli import G
 from slosh_cli.errors import SloshInputError
 from slosh_cli.fem.assembly import assemble_3d
-from slosh_cli.fem.model import FEModel
+from slosh_cli.fem.fe_model import FEModel
 from slosh_cli.geometry import LiquidProperties, Shape, shape_of
 from slosh_cli.mesh import DEFAULT_MODES, TankMesh, mesh_tank
 

@@ -13,8 +13,7 @@ import pytest
 from scipy.interpolate import CubicSpline
 
 from slosh_cli.coupling.vessel import integrate, integrate_fast, nonlinear_function
-from slosh_cli.vessel.hydro.database import load_database
-from slosh_cli.vessel.model import (
+from slosh_cli.vessel.dynamics import (
     linear_system,
     nonlinear_input,
     params_from_database,
@@ -22,6 +21,7 @@ from slosh_cli.vessel.model import (
     rhs,
     rigid_body_mass,
 )
+from slosh_cli.vessel.hydro.database import load_database
 from tests.vessel import reference as ref
 
 INTEGRATORS = ("rk4", "fast")
@@ -193,7 +193,7 @@ def test_consistency_fast_integrator_equals_rk4_with_all_nonlinear_terms(db):
     Δt = 0.05 s and RK4 at Δt = 0.05 s agree within 1e-3 of each history's largest value."""
     from slosh_cli.environment.spectra import jonswap
     from slosh_cli.environment.waves import realise_sea
-    from slosh_cli.vessel.model import wave_loads
+    from slosh_cli.vessel.dynamics import wave_loads
 
     p = _full_params(db, "memory")
     waves = realise_sea(
