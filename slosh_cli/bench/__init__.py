@@ -9,7 +9,7 @@ import sys
 import time
 from pathlib import Path
 
-CASES = Path(__file__).resolve().parent.parent / "cases"
+CASES = Path(__file__).resolve().parents[2] / "cases"
 
 
 def bench_modes() -> None:

@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-CASE = Path(__file__).resolve().parent.parent / "cases" / "supply80_coupled_tank.yaml"
+CASE = Path(__file__).resolve().parents[2] / "cases" / "supply80_coupled_tank.yaml"
 #: sloshing modes of the reduced model (of 1 784): the 1 % target on the baseline storm
 REDUCED_MODES = 20
 

@@ -18,7 +18,7 @@ import sys
 import time
 from pathlib import Path
 
-CASE = Path(__file__).resolve().parents[1] / "cases" / "dp_thrusters_on.yaml"
+CASE = Path(__file__).resolve().parents[2] / "cases" / "dp_thrusters_on.yaml"
 
 
 def bench_dp(hours: float = 1.0, case_path: str | Path = CASE) -> dict:

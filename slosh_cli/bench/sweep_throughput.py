@@ -29,7 +29,7 @@ from pathlib import Path
 
 import yaml
 
-CASE = Path(__file__).resolve().parent.parent / "cases" / "supply80_coupled_tank.yaml"
+CASE = Path(__file__).resolve().parents[2] / "cases" / "supply80_coupled_tank.yaml"
 AXIS = "environment.waves.hs=1:4.5:0.5"
 N_CASES = 8
 
