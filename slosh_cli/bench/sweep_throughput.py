@@ -16,6 +16,11 @@ coarser tank mesh (1.5 m) and Hs = 1, 1.5, …, 4.5 m (``--set environment.waves
   sweep can reach at best while other work shares the cores.
 
 ``python -m slosh_cli.bench.sweep_throughput [duration]``.
+
+:func:`bench_paper_sweep` (group ``sweep-paper``): the throughput of the paper's Hs × direction
+sweep at full size — the baseline case at its default mesh, 1 hour each, Hs = 1, 2, …, 5 m ×
+mean wave direction 0°, 30°, …, 180° (35 cases) — as ``slosh sweep --workers 2``: wall time
+and cases per hour (the tank set-up cached on disk once, then read by every case).
 """
 
 from __future__ import annotations
@@ -150,6 +155,47 @@ def bench_sweep(duration: float = 400.0) -> dict:
         f"{' '.join(f'{x:.2f}' for x in load1)} after; a pure-Python loop runs "
         f"{spin0:.2f}x / {spin1:.2f}x faster on 2 processes than on 1 (before / after): "
         "the best speed-up available at the time"
+    )
+    return res
+
+
+PAPER_AXES = ("environment.waves.hs=1:5:1", "environment.waves.direction_deg=0:180:30")
+
+
+def bench_paper_sweep(hours: float = 1.0, workers: int = 2) -> dict:
+    """Run the 5 × 7 sweep once (a fresh cache folder, the kernel compiled beforehand), print
+    and return its wall time and cases per hour."""
+    slosh = str(Path(sys.executable).with_name("slosh"))
+    load0 = os.getloadavg()
+    with tempfile.TemporaryDirectory(prefix="slosh-bench-paper-") as tmp:
+        tmp = Path(tmp)
+        data = yaml.safe_load(CASE.read_text())
+        data["name"] = "bench-paper-sweep"
+        data["simulation"]["duration"] = 3600.0 * hours
+        data.setdefault("outputs", {})["plots"] = False
+        case = tmp / "paper_sweep.yaml"
+        case.write_text(yaml.safe_dump(data, sort_keys=False))
+        env = {"OPENBLAS_NUM_THREADS": "1", **os.environ, "SLOSH_CACHE_DIR": str(tmp / "cache")}
+        cmd = [slosh, "sweep", str(case), "--no-plots", "-q", "-o", str(tmp / "out")]
+        for axis in PAPER_AXES:
+            cmd += ["--set", axis]
+        t0 = time.perf_counter()
+        done = subprocess.run([*cmd, "--workers", str(workers)], env=env, capture_output=True,
+                              text=True)  # fmt: skip
+        wall = time.perf_counter() - t0
+        n = len(list((tmp / "out" / "cases").glob("*.h5")))
+    if done.returncode != 0:
+        raise RuntimeError(f"the sweep failed:\n{done.stderr[-2000:]}")
+    res = {"wall_s": wall, "cases": n, "cases_per_hour": 3600.0 * n / wall,
+           "load_before": load0, "load_after": os.getloadavg()}  # fmt: skip
+    print(
+        f"sweep-paper: {n} coupled cases (supply80 + 50x12x8 m tank, default mesh, {hours:g} h "
+        f"each at dt 0.02 s: Hs 1..5 m x direction 0..180 deg) on {workers} workers"
+    )
+    print(
+        f"  wall time {wall:.0f} s -> {res['cases_per_hour']:.0f} cases per hour "
+        f"({wall / max(n, 1):.1f} s per case); load average {load0[0]:.2f} before, "
+        f"{res['load_after'][0]:.2f} after"
     )
     return res
 
