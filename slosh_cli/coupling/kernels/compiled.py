@@ -275,6 +275,48 @@ def _correct(ec, vc, ac, esc, vsc, Gq, q, Dd, lam, two_zw, o, e, bb, half):
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
+def _correct_predict(ec, vc, ac, esc, vsc, Gq, q, Dd, lam, two_zw, o, e, bb, half, dt, c1, W0t,
+                     W1t, damped, out6):  # fmt: skip
+    """:func:`_correct` of this step, then in the same pass over the modes the predictors of the
+    next one (:func:`_predict`) and their loads W0 η* (+ W1 η̇*) (:func:`_dot6`), added to
+    ``out6``: one sweep of the mode arrays per step instead of three."""
+    g0, g1, g2, g3, g4, g5 = Gq[0, o:e], Gq[1, o:e], Gq[2, o:e], Gq[3, o:e], Gq[4, o:e], Gq[5, o:e]
+    w0, w1, w2 = W0t[0, o:e], W0t[1, o:e], W0t[2, o:e]
+    w3, w4, w5 = W0t[3, o:e], W0t[4, o:e], W0t[5, o:e]
+    q0, q1, q2, q3, q4, q5 = q[0], q[1], q[2], q[3], q[4], q[5]
+    E, V, A, ES, VS = ec[o:e], vc[o:e], ac[o:e], esc[o:e], vsc[o:e]
+    D, L, Z = Dd[o:e], lam[o:e], two_zw[o:e]
+    s0 = s1 = s2 = s3 = s4 = s5 = 0.0
+    for kk in range(E.size):
+        f = g0[kk] * q0 + g1[kk] * q1 + g2[kk] * q2 + g3[kk] * q3 + g4[kk] * q4 + g5[kk] * q5
+        a1 = D[kk] * (f - L[kk] * ES[kk] - Z[kk] * VS[kk])
+        en = ES[kk] + bb * a1
+        vn = VS[kk] + half * a1
+        E[kk] = en
+        V[kk] = vn
+        A[kk] = a1
+        esn = en + dt * vn + c1 * a1
+        ES[kk] = esn
+        VS[kk] = vn + half * a1
+        s0 += w0[kk] * esn
+        s1 += w1[kk] * esn
+        s2 += w2[kk] * esn
+        s3 += w3[kk] * esn
+        s4 += w4[kk] * esn
+        s5 += w5[kk] * esn
+    out6[0] += s0
+    out6[1] += s1
+    out6[2] += s2
+    out6[3] += s3
+    out6[4] += s4
+    out6[5] += s5
+    if damped:
+        s6 = _dot6(W1t, vsc, o, e)
+        for i in range(6):
+            out6[i] += s6[i]
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _rowdot(w, x):
     s = 0.0
     for kk in range(x.size):
@@ -309,6 +351,7 @@ def _march(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb, Kc, 
     es = np.empty((ncol, Mtot))
     vs = np.empty((ncol, Mtot))
     t0t = np.zeros((ncol, ntank, 6))
+    t0n = np.zeros((ncol, ntank, 6))  # the next step's predictor loads (fused correction)
     ut = np.empty((12, ncol))
     c_ = np.empty((n, ncol))
     tauT = np.empty((6, ncol))
@@ -367,18 +410,23 @@ def _march(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb, Kc, 
                 tauT[i, c] = 0.0
         if Mtot > 0:
             for c in range(ncol):
-                _predict(eta[c], v[c], a[c], es[c], vs[c], dt, c1, half)
-                for t_ in range(ntank):
-                    for i in range(6):
-                        t0t[c, t_, i] = 0.0
-                for cc in range(ncomp):
-                    o, e_ = comp_off[cc], comp_off[cc] + comp_nm[cc]
-                    t_ = comp_tank[cc]
-                    s6 = _dot6(W0t, es[c], o, e_)
-                    if damped:
-                        s6 += _dot6(W1t, vs[c], o, e_)
-                    for i in range(6):
-                        t0t[c, t_, i] += s6[i]
+                if m == m0:  # later steps: made by the previous step's correction
+                    _predict(eta[c], v[c], a[c], es[c], vs[c], dt, c1, half)
+                    for t_ in range(ntank):
+                        for i in range(6):
+                            t0t[c, t_, i] = 0.0
+                    for cc in range(ncomp):
+                        o, e_ = comp_off[cc], comp_off[cc] + comp_nm[cc]
+                        t_ = comp_tank[cc]
+                        s6 = _dot6(W0t, es[c], o, e_)
+                        if damped:
+                            s6 += _dot6(W1t, vs[c], o, e_)
+                        for i in range(6):
+                            t0t[c, t_, i] += s6[i]
+                else:
+                    for t_ in range(ntank):
+                        for i in range(6):
+                            t0t[c, t_, i] = t0n[c, t_, i]
                 if fb:
                     rhs = np.zeros(6)
                     for t_ in range(ntank):  # τ0 = Σ_t T_b W0 η* … (body axes about CO)
@@ -468,6 +516,9 @@ def _march(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb, Kc, 
             for c in range(ncol):
                 for t_ in range(ntank):
                     for i in range(6):
+                        t0n[c, t_, i] = 0.0
+                for t_ in range(ntank):
+                    for i in range(6):
                         s = 0.0
                         for j in range(6):
                             s += Sa[t_, i, j] * nd[j, c]
@@ -492,8 +543,9 @@ def _march(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb, Kc, 
                             qc[i] = s
                             qc_last[cc, i, c] = s
                         o = comp_off[cc]
-                        _correct(eta[c], v[c], a[c], es[c], vs[c], Gq, qt, Dd, lam, two_zw, o,
-                                 o + comp_nm[cc], bb, half)  # fmt: skip
+                        _correct_predict(eta[c], v[c], a[c], es[c], vs[c], Gq, qt, Dd, lam,
+                                         two_zw, o, o + comp_nm[cc], bb, half, dt, c1, W0t, W1t,
+                                         damped, t0n[c, t_])  # fmt: skip
         # ---- a run that has left the numbers: stop, the caller reports it
         finite = True
         for i in range(12):
