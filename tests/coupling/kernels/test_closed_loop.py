@@ -21,7 +21,7 @@ from slosh_cli.vessel.dynamics import params_from_database
 from slosh_cli.vessel.hydro.database import load_database
 from tests.vessel import reference
 
-CASES = Path(__file__).resolve().parents[2] / "cases"
+CASES = Path(__file__).resolve().parents[3] / "cases"
 FREE3 = np.array([1, 1, 0, 0, 0, 1], bool)  # surge, sway, yaw: the 3-DOF LF design model
 
 
