@@ -2,11 +2,12 @@
 
 Two integrators of the same pure model :func:`slosh_cli.vessel.model.rhs`:
 
-* :func:`integrate_fast` (used by :func:`simulate_vessel`): the linear part — mass, radiation
-  (constant or the whole Cummins state space), damping, restoring — discretised exactly once
-  with a matrix exponential (first-order hold on the inputs), the nonlinear remainder
-  (kinematics, Coriolis, current, wind, quadratic roll damping) as an input by a one-evaluation
-  predictor–corrector; ≈ 20–40 µs per step for supply80 in waves, wind and current.
+* the vessel kernel :class:`slosh_cli.coupling.kernel.Kernel` (used by :func:`simulate_vessel`
+  through :func:`slosh_cli.coupling.coupled.simulate_coupled`): the linear part — mass,
+  radiation (constant or the whole Cummins state space), damping, restoring — discretised
+  exactly once with a matrix exponential (first-order hold on the inputs), the nonlinear
+  remainder (kinematics, Coriolis, current, wind, quadratic roll damping) as an input iterated
+  to the kernel's tolerance;
 * :func:`integrate`: classical RK4 on ``rhs`` (the reference the tests compare against).
 
 The state-independent loads (first-order waves, Newman drift) and the environment samples
@@ -93,20 +94,12 @@ def integrate(
 
 
 # --------------------------------------------------------------------------- fast fixed step
-def discretise(A: np.ndarray, B: np.ndarray, dt: float):
-    """Exponential discretisation (Φ, Γ₀, Γ₁) of ẋ = A x + B u with first-order hold:
-    x₁ = Φ x₀ + Γ₀ u₀ + Γ₁ (u₁ − u₀) (:func:`slosh_cli.coupling.kernel.discretise` returns the
-    same as (Φ, Γ₀ − Γ₁, Γ₁))."""
-    from slosh_cli.coupling.kernel import discretise as _disc
-
-    Phi, P, Q = _disc(A, B, dt, "exponential")
-    return Phi, P + Q, Q
-
-
 def nonlinear_function(p: VesselParams):
     """``g(x12, vc, bc, vw, bw, wf) -> list`` of 12 floats: the model's nonlinear input
-    [J(η)ν − ν, τ_nl] (:func:`slosh_cli.vessel.model.nonlinear_input`) for the kernel — the
-    compiled implementation :func:`slosh_cli.coupling.compiled.nonlinear`, called from Python."""
+    [J(η)ν − ν, τ_nl] for the kernel — the compiled form
+    :func:`slosh_cli.coupling.compiled.nonlinear_function` of
+    :func:`slosh_cli.vessel.model.nonlinear_input` (imported here on first use: numba is not
+    loaded by runs that do not step a vessel; tests/vessel/test_model.py holds the two equal)."""
     from slosh_cli.coupling.compiled import nonlinear_function as compiled
 
     return compiled(p)
@@ -162,43 +155,6 @@ def _openblas():
                 put.argtypes = [ctypes.c_int]
                 return get, put
     return None
-
-
-def integrate_fast(
-    p: VesselParams,
-    x0: np.ndarray,
-    dt: float,
-    n_steps: int,
-    tau: np.ndarray | None = None,
-    env: np.ndarray | None = None,
-    output_every: int = 1,
-    progress: Callable[[float], None] | None = None,
-    t0: float = 0.0,
-    tau_linear: np.ndarray | None = None,
-    chunk: int = 2048,
-    method: str = "exponential",
-):
-    """Fixed-step integration of the model of :func:`rhs` by the vessel kernel
-    (:class:`slosh_cli.coupling.kernel.Kernel`: linear part discretised exactly once —
-    ``method`` "exponential", first-order hold on the inputs — nonlinear terms iterated to the
-    kernel's relative tolerance).
-
-    ``tau`` (n_steps + 1, 6): τ_ext on the step grid t0 + n dt (None: zero); ``env``
-    (n_steps + 1, 4): current speed, direction, wind speed, direction [m/s, rad] or None;
-    ``tau_linear`` (n_steps + 1, 6) or None: drives, in parallel and from rest, the purely
-    linear model (η̇ = ν, no nonlinear input) — the WF response to first-order wave loads
-    (part of ``tau``), whose velocity ν_WF the LF nonlinear terms exclude (DESIGN notes in
-    docs/vessel.md; Sørensen 2005).
-
-    Returns (t (N,), x (N, 12) = [η, ν], xdot (N, 12), x_lin (N, 12) or None) at every
-    ``output_every``-th step; xdot = rhs at the stored state (ν̇ = ``xdot[:, 6:12]``). The
-    memory states are not returned (their force is in ν̇)."""
-    from slosh_cli.coupling.kernel import Kernel
-
-    k = Kernel(p, dt, method)
-    r = k.march(x0, n_steps, tau=tau, tau_wf=tau_linear, env=env, output_every=output_every,
-                progress=progress, t0=t0)  # fmt: skip
-    return r.t, r.x, r.xdot, r.x_wf
 
 
 def linear_response(p: VesselParams, dt: float, tau: np.ndarray, chunk: int = 4096):

@@ -218,30 +218,21 @@ def rhs(t, x, p: VesselParams, tau_ext, env=None, nu_wf=None) -> np.ndarray:
     act on ν_LF = ν − ν_WF (docs/design.md §5: LF nonlinear model + WF linear model; Sørensen 2005;
     Fossen 2011 §7.1), the linear terms, the quadratic roll damping and the kinematics on the
     total ν. Locked DOFs (``p.free``) have ν̇ = η̇ = 0.
+
+    The model is written once: the linear terms here — M ν̇ = τ_ext + τ_nl − (B_c + B_v + D_L) ν
+    − G η − μ (Fossen 2011 eqs. 6.2, 5.61) — and every nonlinear term in :func:`nonlinear_input`
+    (η̇ = ν + [J(η)ν − ν], τ_nl), the same split as :func:`linear_system`.
     """
-    eta = x[:6]
-    nu_t = x[6:12]
-    nu = nu_t if nu_wf is None else nu_t - np.asarray(nu_wf, float)
-    tau = np.asarray(tau_ext, float) - p.D_nu @ nu_t - p.G @ eta - p.D_L @ (nu_t - nu)
-    nu_r = nu
-    if env is not None and p.current is not None:
-        nu_r = relative_velocity(nu, eta[5], env[0], env[1])
-        tau = tau + current_load(nu_r, **p.current)
-    if env is not None and p.wind is not None:
-        v_rw, g_rw = relative_wind(nu, eta[5], env[2], env[3])
-        tau = tau + wind_load(v_rw, g_rw, **p.wind)
-    tau = tau - p.D_L @ nu_r
-    if p.b44q:
-        tau[3] -= p.b44q * abs(nu_t[3]) * nu_t[3]
-    if p.coriolis:
-        tau = tau - coriolis_force(p.M_RB, nu) - coriolis_force(p.A_cor, nu_r)
+    eta, nu_t = x[:6], x[6:12]
+    u = nonlinear_input(x, p, env, nu_wf)
+    tau = np.asarray(tau_ext, float) + u[6:] - (p.D_nu + p.D_L) @ nu_t - p.G @ eta
     dx = np.empty_like(x)
     if p.memory is not None:
         dz, mu = p.memory.derivative(x[12:], nu_t)
         tau = tau - mu
         dx[12:] = dz
     dx[6:12] = p.M_inv @ tau
-    dx[:6] = np.where(p.free, eta_dot(eta, nu_t), 0.0)
+    dx[:6] = np.where(p.free, u[:6] + nu_t, 0.0)
     return dx
 
 

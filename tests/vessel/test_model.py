@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
 
-from slosh_cli.coupling.vessel import integrate, integrate_fast, nonlinear_function
+from slosh_cli.coupling.kernel import Kernel
+from slosh_cli.coupling.vessel import integrate, nonlinear_function
 from slosh_cli.vessel.hydro.database import load_database
 from slosh_cli.vessel.model import (
     linear_system,
@@ -39,6 +40,12 @@ def run(p, x0, dt, n, integrator, tau_half=None, env_half=None):
     else:
         t, X, XD, _ = integrate_fast(p, x0, dt, n, _every_other(tau_half), _every_other(env_half))
     return t, X[:, :12], XD[:, 6:12]
+
+
+def integrate_fast(p, x0, dt, n, tau=None, env=None, tau_linear=None):
+    """The vessel kernel (exponential integrator) from x0 over n steps: (t, x, ẋ, x_WF)."""
+    r = Kernel(p, dt).march(x0, n, tau=tau, tau_wf=tau_linear, env=env)
+    return r.t, r.x, r.xdot, r.x_wf
 
 
 def _every_other(a):
@@ -166,10 +173,13 @@ def _full_params(db, radiation):
 
 @pytest.mark.parametrize("radiation", ["constant", "memory"])
 def test_consistency_rhs_is_linear_system_plus_nonlinear_input(db, radiation):
-    """Consistency test (compares two implementations of the same model): ``rhs`` against
+    """Consistency test (compares two implementations of the same model): ``rhs`` (linear terms
+    written in it, nonlinear terms from ``nonlinear_input``) against the matrices of
     ``linear_system`` + ``nonlinear_input`` (the split the exponential integrator uses), and the
-    plain-float ``nonlinear_function`` against the numpy ``nonlinear_input``, at 50 random states
-    with waves, wind, current, quadratic roll damping and ν_WF."""
+    compiled ``nonlinear_function`` against the numpy ``nonlinear_input``, at 50 random states
+    with waves, wind, current, quadratic roll damping and ν_WF. Tolerances: round-off of sums of
+    ~10 terms of mixed magnitude (1e-12 relative; 1e-11 for the compiled form, whose sums run in
+    another order)."""
     p = _full_params(db, radiation)
     A, B = linear_system(p)
     g = nonlinear_function(p)
@@ -184,6 +194,53 @@ def test_consistency_rhs_is_linear_system_plus_nonlinear_input(db, radiation):
         u = nonlinear_input(x, p, env, wf)
         assert np.allclose(A @ x + B @ (u + np.r_[np.zeros(6), tau]), ref, rtol=1e-12, atol=1e-9)
         assert np.allclose(g(x[:12].tolist(), *env, wf.tolist()), u, rtol=1e-11, atol=1e-9)
+
+
+def _rhs_in_one_piece(x, p, tau_ext, env, nu_wf):
+    """The right-hand side as it was written before it was split into ``rhs`` and
+    ``nonlinear_input`` (each term once, in one function; Fossen 2011 eqs. 6.2 and 5.61)."""
+    from slosh_cli.environment.current import current_load, relative_velocity
+    from slosh_cli.environment.wind import relative_wind, wind_load
+    from slosh_cli.vessel.kinematics import eta_dot
+    from slosh_cli.vessel.model import coriolis_force
+
+    eta, nu_t = x[:6], x[6:12]
+    nu = nu_t - nu_wf
+    tau = tau_ext - p.D_nu @ nu_t - p.G @ eta - p.D_L @ (nu_t - nu)
+    nu_r = relative_velocity(nu, eta[5], env[0], env[1])
+    tau = tau + current_load(nu_r, **p.current)
+    tau = tau + wind_load(*relative_wind(nu, eta[5], env[2], env[3]), **p.wind)
+    tau = tau - p.D_L @ nu_r
+    tau[3] -= p.b44q * abs(nu_t[3]) * nu_t[3]
+    tau = tau - coriolis_force(p.M_RB, nu) - coriolis_force(p.A_cor, nu_r)
+    dx = np.empty_like(x)
+    if p.memory is not None:
+        dz, mu = p.memory.derivative(x[12:], nu_t)
+        tau = tau - mu
+        dx[12:] = dz
+    dx[6:12] = p.M_inv @ tau
+    dx[:6] = eta_dot(eta, nu_t)
+    return dx
+
+
+@pytest.mark.parametrize("radiation", ["constant", "memory"])
+def test_consistency_one_rhs_gives_what_the_one_piece_rhs_gave(db, radiation):
+    """Consistency test (the merged implementation against the former one): ``rhs``, now the
+    linear terms plus ``nonlinear_input``, equals the right-hand side written in one piece
+    (:func:`_rhs_in_one_piece`) at 50 random states with every term on — waves, wind, current,
+    D_L on ν_r, quadratic roll damping, Coriolis, memory, ν_WF. Tolerance 1e-12 relative: the
+    same terms summed in another order."""
+    p = _full_params(db, radiation)
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        x = rng.normal(size=p.n_states) * 0.3
+        x[5] = rng.uniform(-4, 4)
+        tau = rng.normal(size=6) * 1e5
+        env = (abs(rng.normal()), rng.uniform(-7, 7), 15 * abs(rng.normal()), rng.uniform(-7, 7))
+        wf = rng.normal(size=6) * 0.2
+        want = _rhs_in_one_piece(x, p, tau, env, wf)
+        got = rhs(0.0, x, p, tau, env, wf)
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
 
 
 def test_consistency_fast_integrator_equals_rk4_with_all_nonlinear_terms(db):
