@@ -11,13 +11,13 @@
    τ_ext = τ_env + τ_thr (τ_thr held over the step); the observer advanced with y and the
    delivered τ.
 
-Two vessel integrators share steps 1–5 (:class:`_Control`):
+Two vessel integrators share steps 1–5 (:class:`DPControl`):
 
-* :func:`run_closed_loop` (used by :func:`simulate_dp`): the exponential integrator of
-  :func:`slosh_cli.coupling.vessel.integrate_fast` — linear part exact (Φ, P, Q precomputed
-  once), first-order hold on the environment loads, the nonlinear terms by its one-evaluation
-  predictor–corrector — with τ_thr as a zero-order-hold input P_τ τ_thr; one matrix–vector
-  product per step on [x, u_n, u_{n−1}, τ_thr]. Loads on the step grid.
+* :func:`run_closed_loop` (the exponential path of :func:`simulate_dp`, which runs it through
+  :func:`slosh_cli.coupling.coupled.simulate_coupled`): the vessel kernel
+  :class:`slosh_cli.coupling.kernel.Kernel` — linear part exact (Φ, P, Q precomputed once),
+  first-order hold on the environment loads, the nonlinear terms iterated — with τ_thr as a
+  zero-order-hold input. Loads on the step grid.
 * :func:`run_closed_loop_rk4`: classical RK4 on ``rhs``, loads on the half-step grid (the
   reference the tests compare the fast path with).
 
@@ -30,6 +30,7 @@ with the case's ramp (:func:`slosh_cli.coupling.vessel.start_ramp`).
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -49,7 +50,7 @@ from slosh_cli.vessel.dp import (
     observer_gains,
 )
 from slosh_cli.vessel.model import VesselParams, rhs
-from slosh_cli.vessel.thrusters import ThrusterSystem, unit_from_config
+from slosh_cli.vessel.thrusters import ThrusterSystem, thrust_load, unit_from_config
 
 
 @dataclass
@@ -67,17 +68,9 @@ class DPSystem:
 
 
 def axis_capacity(allocator) -> np.ndarray:
-    """Largest |X|, |Y|, |N| each achievable alone [N, N, N m]."""
-    if isinstance(allocator, BoxAllocator):
-        return allocator.limit.copy()
-    out = np.empty(3)
-    bound = np.abs(allocator.B * allocator.T).sum(axis=1)  # no axis can exceed Σ |B_ij| T_j
-    for i in range(3):
-        e = np.zeros(3)
-        e[i] = bound[i]
-        r = allocator._solve_lp(np.zeros(3), e)
-        out[i] = 0.0 if r is None else r[1] * bound[i]
-    return out
+    """Largest |X|, |Y|, |N| each achievable alone [N, N, N m] (the allocator's
+    ``axis_capacity``)."""
+    return allocator.axis_capacity()
 
 
 def build_dp(
@@ -127,30 +120,28 @@ def build_dp(
 
 def thrust_load_history(system: ThrusterSystem | None, thrust, angle) -> np.ndarray:
     """6-DOF thrust load [N, N m] body axes about CO (N, 6) of unit thrusts ``thrust`` [N] in
-    directions ``angle`` [rad] (N, m): each force at (l_x, l_y, l_z), so the roll −Σ l_z Y_i and
-    pitch Σ l_z X_i moments of units below CO are included. Simple form (``system`` None):
-    ``thrust`` (N, 3) is the generalised [X, Y, N]."""
+    directions ``angle`` [rad] (N, m): :func:`slosh_cli.vessel.thrusters.thrust_load`. Simple
+    form (``system`` None): ``thrust`` (N, 3) is the generalised [X, Y, N]."""
     thrust = np.asarray(thrust, float)
-    out = np.zeros((thrust.shape[0], 6))
     if system is None:
+        out = np.zeros((thrust.shape[0], 6))
         out[:, DOF3] = thrust
         return out
-    fx, fy = thrust * np.cos(angle), thrust * np.sin(angle)
-    pos = np.array([u.position for u in system.units])
-    out[:, 0], out[:, 1] = fx.sum(1), fy.sum(1)
-    out[:, 3] = -(fy * pos[:, 2]).sum(1)
-    out[:, 4] = (fx * pos[:, 2]).sum(1)
-    out[:, 5] = (fy * pos[:, 0] - fx * pos[:, 1]).sum(1)
-    return out
+    return thrust_load(thrust, angle, system.position3)
 
 
-class _Control:
+class DPControl:
     """Steps 1–5 of the module docstring for one closed loop, on plain floats, and the DP
     histories (one row of ``rec`` per output: τ_command, τ_allocated, τ_delivered, η_ref, η̂,
     ν̂, b̂ (3 each), then the unit control variables c and angles (m each) at the step start).
-    ``dp`` None: no thrust."""
+    ``dp`` None: no thrust.
+
+    The states of the loop — reference model, observer, PID integral, thruster lags and angles —
+    are those of a copy of ``dp`` taken here: the :class:`DPSystem` given is not changed, and
+    two runs from it start from the same state and give the same result."""
 
     def __init__(self, dp: DPSystem | None, dt: float, schedule, n_out: int):
+        dp = copy.deepcopy(dp)
         self.dp = dp
         self.dt = dt
         self.schedule = schedule
@@ -216,7 +207,7 @@ class _Control:
             self.c, self.angle, self.load_now = self._next
 
     def histories(self, H: dict) -> None:
-        """Split ``rec`` into the histories of :func:`run_closed_loop`."""
+        """Split ``rec`` into the histories of :func:`run_closed_loop` (into ``H``)."""
         R = self.rec
         for j, k in enumerate(("tau_command", "tau_allocated", "tau_delivered", "eta_ref",
                                "eta_hat", "nu_hat", "bias_hat")):  # fmt: skip
@@ -265,7 +256,7 @@ def run_closed_loop(
     from slosh_cli.coupling.kernel import Kernel
 
     n_out = n_steps // output_every + 1
-    ctl = _Control(dp, dt, setpoint_schedule, n_out)
+    ctl = DPControl(dp, dt, setpoint_schedule, n_out)
     k = Kernel(p, dt, method, tanks=tanks)
     r = k.march(x0, n_steps, tau=tau, tau_wf=tau_wf, env=env, waves=waves, controller=ctl,
                 output_every=output_every, progress=progress, on_block=on_block)  # fmt: skip
@@ -299,7 +290,7 @@ def run_closed_loop_rk4(
     zero6 = np.zeros(6)
     h2 = 0.5 * dt
     tick = max(1, n_steps // 100)
-    ctl = _Control(dp, dt, setpoint_schedule, n_out)
+    ctl = DPControl(dp, dt, setpoint_schedule, n_out)
 
     def tau_at(k):
         return zero6 if tau_half is None else tau_half[k]
@@ -336,6 +327,10 @@ def run_closed_loop_rk4(
     ctl.histories(H)
     H["tau_thrust"] = thrust_load_history(ctl.sys, H["thrust"], H["angle"])
     return H
+
+
+#: the former name of :class:`DPControl` (slosh_cli.coupling.coupled imports it)
+_Control = DPControl
 
 
 # --------------------------------------------------------------------------- from a case

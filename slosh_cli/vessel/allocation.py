@@ -94,24 +94,11 @@ class Allocator:
 
     # ----------------------------------------------------------------- helpers
     def unit_values(self, u, previous_angle=None):
-        """Unit thrusts [N] and angles [rad] from extended commands ``u``. An azimuth with zero
-        thrust keeps ``previous_angle``."""
-        m = self.limit.size
-        thrust = np.zeros(m)
-        angle = self.angle_fixed.copy() if previous_angle is None else np.array(previous_angle)
-        ux = np.zeros(m)
-        uy = np.zeros(m)
-        az = self.azimuth
-        first = self.comp == 0
-        ux[self.owner[first]] = u[first]
-        uy[self.owner[~first]] = u[~first]
-        thrust[~az] = ux[~az]
-        angle[~az] = self.angle_fixed[~az]
-        mag = np.hypot(ux[az], uy[az])
-        thrust[az] = mag
-        keep = mag <= 1e-9 * self.limit[az]
-        angle[az] = np.where(keep, angle[az], np.arctan2(uy[az], ux[az]))
-        return thrust, angle
+        """Unit thrusts [N] and angles [rad] (arrays) from extended commands ``u``. An azimuth
+        with zero thrust keeps ``previous_angle`` (:meth:`_unit_list`)."""
+        prev = None if previous_angle is None else [float(v) for v in previous_angle]
+        thrust, angle, _ = self._unit_list([float(v) for v in u], prev)
+        return np.array(thrust), np.array(angle)
 
     def feasible(self, u, rtol: float = 1e-12) -> bool:
         """All units within their limits."""
@@ -164,6 +151,18 @@ class Allocator:
         v = np.clip(r.x[:k], -1.0, 1.0)
         return v * self.T, float(np.clip(r.x[-1], 0.0, 1.0))
 
+    def axis_capacity(self) -> np.ndarray:
+        """Largest |X|, |Y|, |N| [N, N, N m] each achievable alone (one linear program per
+        axis, :meth:`_solve_lp`)."""
+        out = np.empty(3)
+        bound = np.abs(self.B * self.T).sum(axis=1)  # no axis can exceed Σ |B_ij| T_j
+        for i in range(3):
+            e = np.zeros(3)
+            e[i] = bound[i]
+            r = self._solve_lp(np.zeros(3), e)
+            out[i] = 0.0 if r is None else r[1] * bound[i]
+        return out
+
     # ----------------------------------------------------------------- main entry
     def allocate(self, tau, previous_angle=None) -> Allocation:
         """Unit commands for τ = [X, Y, N]; never above a limit (see module docstring)."""
@@ -205,8 +204,11 @@ class Allocator:
         return u, thrust, angle, (self.B @ ua).tolist(), scale, True
 
     def _unit_list(self, u, previous_angle):
-        """:meth:`unit_values` on lists, and whether every unit is within its limit (relative
-        1e-12)."""
+        """Unit thrusts [N] and angles [rad] (lists) from extended commands ``u`` (list), and
+        whether every unit is within its limit (relative 1e-12): an azimuth's thrust is
+        |(u_x, u_y)| in the direction atan2(u_y, u_x) (its ``previous_angle`` kept at zero
+        thrust), a fixed unit's is its one component. The one implementation
+        (:meth:`unit_values` wraps it)."""
         thrust, angle = [], []
         ok = True
         for i, (az, jx, jy, a_fixed, lim) in enumerate(self._units):
@@ -247,6 +249,10 @@ class BoxAllocator:
             raise ValueError("max_force needs three positive limits [surge N, sway N, yaw N m]")
         self.priority = priority
         self._lim = self.limit.tolist()
+
+    def axis_capacity(self) -> np.ndarray:
+        """Largest |X|, |Y|, |N| [N, N, N m] each achievable alone: the box limits."""
+        return self.limit.copy()
 
     def allocate(self, tau, previous_angle=None) -> Allocation:
         out, _, _, _, scale, sat = self.allocate_list([float(v) for v in tau])

@@ -119,8 +119,12 @@ class ReferenceModel:
             W[3 * i : 3 * i + 3, 9 + i] = self.gam[i]
         self._W = W
         self._xr = np.zeros(12)  # [x (3 × 3 row-major), r]
-        self.x = self._xr[:9].reshape(3, 3)  # rows: axis; columns: η_d, η̇_d, η̈_d (a view)
-        self.x[:, 0] = eta0
+        self._xr[0:9:3] = eta0
+
+    @property
+    def x(self) -> np.ndarray:
+        """State (3 × 3, a view): rows the axes, columns η_d, η̇_d, η̈_d [m, rad; /s; /s²] NED."""
+        return self._xr[:9].reshape(3, 3)
 
     def step(self, r) -> None:
         xr = self._xr

@@ -121,14 +121,30 @@ def unit_from_config(cfg) -> ThrusterUnit:
     )  # fmt: skip
 
 
-def force_3dof(thrust, angle, position) -> np.ndarray:
-    """[X, Y, N] [N, N, N m] body axes about CO of thrusts ``thrust`` (m,) [N] in directions
-    ``angle`` (m,) [rad] at ``position`` (m, ≥2) [m]; summed over units. N = l_x Y − l_y X."""
+def thrust_load(thrust, angle, position) -> np.ndarray:
+    """6-DOF load [X, Y, Z, K, M, N] [N, N m] body axes about CO of unit thrusts ``thrust``
+    (..., m) [N] in horizontal directions ``angle`` (..., m) [rad] at ``position`` (m, 2 or 3)
+    [m] (z 0 when not given), summed over the units → (..., 6). Each force (T cos α, T sin α, 0)
+    acts at (l_x, l_y, l_z): K = −Σ l_z Y_i, M = Σ l_z X_i, N = Σ (l_x Y_i − l_y X_i) (the
+    moment r × F; module docstring). The one implementation of the thrust load; the closed
+    loop's per-step form is :meth:`ThrusterSystem.load_list`."""
     t = np.asarray(thrust, float)
     a = np.asarray(angle, float)
     pos = np.asarray(position, float)
+    lz = pos[:, 2] if pos.shape[1] > 2 else np.zeros(pos.shape[0])
     fx, fy = t * np.cos(a), t * np.sin(a)
-    return np.array([fx.sum(), fy.sum(), np.sum(pos[:, 0] * fy - pos[:, 1] * fx)])
+    out = np.zeros(t.shape[:-1] + (6,))
+    out[..., 0], out[..., 1] = fx.sum(-1), fy.sum(-1)
+    out[..., 3] = -(fy * lz).sum(-1)
+    out[..., 4] = (fx * lz).sum(-1)
+    out[..., 5] = (fy * pos[:, 0] - fx * pos[:, 1]).sum(-1)
+    return out
+
+
+def force_3dof(thrust, angle, position) -> np.ndarray:
+    """[X, Y, N] [N, N, N m] body axes about CO: the surge, sway and yaw part of
+    :func:`thrust_load`."""
+    return thrust_load(thrust, angle, position)[..., [0, 1, 5]]
 
 
 @dataclass
@@ -164,7 +180,8 @@ class ThrusterSystem:
         self._lim = self.limit.tolist()
         self._cmax = self.c_max.tolist()
         self._rate = self.rate.tolist()
-        self._pos3 = [u.position.tolist() for u in units]
+        self.position3 = np.array([u.position for u in units])  # (m, 3) with l_z
+        self._pos3 = self.position3.tolist()
         self._lag: tuple[float, list] | None = None
 
     @property
@@ -177,45 +194,42 @@ class ThrusterSystem:
         return ThrusterState(np.zeros(self.m), a)
 
     def thrust(self, s: ThrusterState) -> np.ndarray:
-        """Thrust of each unit [N] from its state, capped at its limit."""
-        out = np.empty(self.m)
-        for i, u in enumerate(self.units):
-            out[i] = u.thrust_at(u.n_max, s.c[i]) if self.is_cp[i] else u.thrust_at(s.c[i])
-        return np.clip(out, -self.limit, self.limit)
+        """Thrust of each unit [N] from its state, capped at its limit (:meth:`thrust_list`)."""
+        return np.array(self.thrust_list(s.c.tolist()))
 
     def shaft_speed(self, s: ThrusterState) -> np.ndarray:
-        """Shaft speed of each unit [rev/s] (CP units: n_max)."""
-        return np.array([u.n_max if self.is_cp[i] else s.c[i] for i, u in enumerate(self.units)])
+        """Shaft speed of each unit [rev/s] (CP units turn at n_max)."""
+        return np.where(self.is_cp, np.array(self._n_max), s.c)
 
     def power(self, s: ThrusterState) -> np.ndarray:
-        """Shaft power of each unit [W]."""
-        n = self.shaft_speed(s)
-        return np.array([u.power_at(n[i], s.c[i] if self.is_cp[i] else None)
-                         for i, u in enumerate(self.units)])  # fmt: skip
+        """Shaft power of each unit [W] (:meth:`histories`)."""
+        return self.histories(s.c[None], s.angle[None])["power"][0]
 
     def force(self, s: ThrusterState) -> np.ndarray:
-        """Delivered [X, Y, N] body axes about CO."""
-        return force_3dof(self.thrust(s), s.angle, self.position)
+        """Delivered [X, Y, N] body axes about CO (:func:`thrust_load`)."""
+        return thrust_load(self.thrust(s), s.angle, self.position3)[[0, 1, 5]]
 
-    def commands(self, thrust_cmd, angle_cmd) -> np.ndarray:
-        """Control variables (n or p) for commanded thrusts [N]."""
-        return np.array([u.command_for(t) for u, t in zip(self.units, thrust_cmd, strict=True)])
+    def commands(self, thrust_cmd, angle_cmd=None) -> np.ndarray:
+        """Control variables (n or p) for commanded thrusts [N] (:meth:`commands_list`)."""
+        return np.array(self.commands_list([float(t) for t in thrust_cmd]))
 
     def step(self, s: ThrusterState, c_cmd, angle_cmd, dt: float) -> ThrusterState:
         """Advance the actuators over dt [s]: exact first-order lag of n (or p) toward the
         (clipped) command, azimuth angles toward their command along the shortest way at most
-        ``max_angle_rate`` dt. Fixed-direction units keep their angle."""
-        cc = np.clip(c_cmd, -self.c_max, self.c_max)
-        f = np.exp(-dt / self.tau_m)
-        c = cc + (s.c - cc) * f
-        d = np.mod(np.asarray(angle_cmd) - s.angle + math.pi, 2 * math.pi) - math.pi
-        da = np.clip(d, -self.rate * dt, self.rate * dt)
-        a = np.where(self.is_azimuth, s.angle + da, s.angle)
-        return ThrusterState(c, a)
+        ``max_angle_rate`` dt. Fixed-direction units keep their angle (:meth:`step_list`)."""
+        cc, ac = [float(v) for v in c_cmd], [float(v) for v in angle_cmd]
+        c, a = self.step_list(s.c.tolist(), s.angle.tolist(), cc, ac, dt)
+        return ThrusterState(np.array(c), np.array(a))
 
     # ----------------------------------------------------------------- per-step plain floats
+    # The closed loop calls these every step on lists of floats (numpy on a few floats costs
+    # more than the arithmetic). They are the one implementation of the commands and the
+    # actuator step (the array methods above wrap them); thrust and load are held equal to the
+    # unit relations (:meth:`ThrusterUnit.thrust_at`, :meth:`ThrusterUnit.command_for`) and to
+    # :func:`thrust_load` by tests/vessel/test_thrusters.py.
     def thrust_list(self, c) -> list:
-        """:meth:`thrust` for control variables ``c`` (list of floats) → list of thrusts [N]."""
+        """Thrust [N] of each unit for control variables ``c`` (list of floats): T = c_T n|n|
+        (fixed pitch) or c_T (p/p0) n_max² (CP), capped at the unit's limit."""
         out = []
         for i, ci in enumerate(c):
             if self._cp[i]:
@@ -227,7 +241,8 @@ class ThrusterSystem:
         return out
 
     def commands_list(self, thrust_cmd) -> list:
-        """:meth:`commands` (each unit's :meth:`ThrusterUnit.command_for`) on lists."""
+        """Control variables (n [rev/s] or p) for commanded thrusts [N] (list of floats): each
+        unit's :meth:`ThrusterUnit.command_for`."""
         out = []
         for i, t in enumerate(thrust_cmd):
             lim = self._lim[i]
@@ -239,7 +254,7 @@ class ThrusterSystem:
         return out
 
     def step_list(self, c, angle, c_cmd, angle_cmd, dt: float) -> tuple[list, list]:
-        """:meth:`step` on lists: (c, angle) after dt [s]."""
+        """(c, angle) after dt [s] from lists (:meth:`step`)."""
         if self._lag is None or self._lag[0] != dt:
             self._lag = (dt, [math.exp(-dt / tm) for tm in self.tau_m.tolist()])
         f = self._lag[1]
@@ -259,8 +274,8 @@ class ThrusterSystem:
         return c_new, a_new
 
     def load_list(self, thrust, angle) -> list:
-        """6-DOF load [N, N, N, N m, N m, N m] body axes about CO of unit thrusts at angles
-        (lists): force at (l_x, l_y, l_z), so roll −Σ l_z Y_i and pitch Σ l_z X_i."""
+        """:func:`thrust_load` of unit thrusts at angles (lists) → list of six floats [N, N m]
+        body axes about CO."""
         X = Y = K = Mo = N = 0.0
         for (lx, ly, lz), t, a in zip(self._pos3, thrust, angle, strict=True):
             fx, fy = t * math.cos(a), t * math.sin(a)
@@ -273,8 +288,8 @@ class ThrusterSystem:
 
     def histories(self, c, angle) -> dict:
         """Vectorised histories from control variables ``c`` and angles (N, m): ``thrust`` N,
-        ``rpm`` rev/min, ``power`` W, ``pitch_ratio`` (NaN for fixed pitch) — the same relations
-        as :meth:`thrust`, :meth:`shaft_speed`, :meth:`power`."""
+        ``rpm`` rev/min, ``power`` W, ``pitch_ratio`` (NaN for fixed pitch) — the unit relations
+        :meth:`ThrusterUnit.thrust_at`, :meth:`ThrusterUnit.power_at`."""
         c = np.asarray(c, float)
         n = np.where(self.is_cp, np.array(self._n_max), c)
         thrust = np.empty_like(c)

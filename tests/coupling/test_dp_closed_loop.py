@@ -182,6 +182,33 @@ def test_consistency_fast_closed_loop_equals_rk4_in_a_saturated_step(db):
         assert np.all(e < 1e-3), (k, e)
 
 
+def test_a_dp_system_run_twice_gives_the_same_result_and_is_not_changed(db):
+    """The closed loop does not mutate the DPSystem it is given: two runs of the same object
+    (reference model, observer, PID integral, the case's four units in a step that saturates
+    them) give identical histories, equal to those of a run of a freshly built system, and the
+    object's states — η_d, the observer state, the integral z — are those it was built with.
+    Exact equality: the same arithmetic from the same state (a state carried over from the
+    first run would change the second by the 20 m step's own size)."""
+    p = params_from_database(db, omega_c=0.5)
+    dt, n = 0.05, 400
+
+    def build():
+        return build_dp(p, dt, units=_case_units(), setpoint=(20.0, 10.0, 0.1))
+
+    dp = build()
+    ref0, obs0, z0 = dp.reference.x.copy(), dp.observer.z.copy(), list(dp.controller.z)
+    runs = [run_closed_loop(p, p.initial_state(), dt, n, dp) for _ in range(2)]
+    fresh = run_closed_loop(p, p.initial_state(), dt, n, build())
+    assert np.abs(runs[0]["eta"][:, 0]).max() > 1.0  # the step was followed
+    for k in ("eta", "nu", "tau_command", "tau_delivered", "eta_hat", "bias_hat", "thrust",
+              "angle"):  # fmt: skip
+        np.testing.assert_array_equal(runs[1][k], runs[0][k], err_msg=k)
+        np.testing.assert_array_equal(fresh[k], runs[0][k], err_msg=k)
+    np.testing.assert_array_equal(dp.reference.x, ref0)
+    np.testing.assert_array_equal(dp.observer.z, obs0)
+    assert dp.controller.z == z0
+
+
 def test_environment_loads_start_with_the_ramp_and_outputs_are_the_applied_loads():
     """simulate_dp ramps the wave loads and the wind/current speeds over three peak periods
     (start_ramp), returns the loads it applied and the wave elevation; its WF part is the

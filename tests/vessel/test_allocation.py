@@ -136,3 +136,30 @@ def test_random_commands_never_nan_or_above_limits(tau):
     assert within_limits(a, LIM)
     b = BoxAllocator([3.0e5, 1.2e5, 9.7e6]).allocate(np.array(tau))
     assert np.all(np.abs(b.tau) <= np.array([3.0e5, 1.2e5, 9.7e6]))
+
+
+def test_consistency_unit_values_give_what_the_former_array_code_gave(alloc):
+    """Consistency test (the merged implementation against the former one): ``unit_values``,
+    now a wrapper of the per-step float form, gives what its former numpy code gave — written
+    out here: fixed units their one component, azimuths |(u_x, u_y)| in the direction
+    atan2(u_y, u_x), the previous angle kept at zero thrust — for 50 random extended commands
+    (one azimuth at zero thrust in half of them). Tolerance 1e-14 relative (hypot and atan2 of
+    the same two numbers)."""
+    rng = np.random.default_rng(8)
+    prev = rng.uniform(-math.pi, math.pi, 4)
+    for k in range(50):
+        u = rng.normal(size=alloc.B.shape[1]) * 1e5
+        if k % 2:
+            u[(alloc.owner == 3)] = 0.0
+        first = alloc.comp == 0
+        ux, uy = np.zeros(4), np.zeros(4)
+        ux[alloc.owner[first]] = u[first]
+        uy[alloc.owner[~first]] = u[~first]
+        want_t = np.where(AZ, np.hypot(ux, uy), ux)
+        want_a = np.where(AZ, np.arctan2(uy, ux), FIXED)
+        want_a = np.where(AZ & (want_t <= 1e-9 * LIM), prev, want_a)
+        thrust, angle = alloc.unit_values(u, prev)
+        np.testing.assert_allclose(thrust, want_t, rtol=1e-14)
+        np.testing.assert_allclose(angle, want_a, rtol=1e-14)
+        if k % 2:
+            assert angle[3] == prev[3]

@@ -13,6 +13,7 @@ from slosh_cli.vessel.thrusters import (
     ThrusterSystem,
     ThrusterUnit,
     force_3dof,
+    thrust_load,
 )
 
 
@@ -100,38 +101,89 @@ def test_bad_kind_is_refused():
         unit(pitch="variable")
 
 
-def test_consistency_per_step_float_methods_equal_the_array_methods():
-    """Consistency test (compares two implementations): the closed loop's plain-float actuator
-    path (commands, lag, rate limit, thrust, 6-DOF load) gives the numbers of the array methods;
-    the roll moment of the 6-DOF load also against the force relation about CO written out."""
-    from slosh_cli.coupling.dp import thrust_load_history
+def test_thrust_load_roll_and_pitch_of_units_below_co():
+    """The 6-DOF load of a unit at (l_x, l_y, l_z) is the moment r × F of its horizontal force
+    F = (T cos α, T sin α, 0), written out: K = −l_z F_y, M = l_z F_x, N = l_x F_y − l_y F_x;
+    no heave force. Two units summed; a leading time axis is kept."""
+    T = np.array([[1e5, 2e5]])
+    a = np.array([[math.radians(30.0), math.pi / 2]])
+    pos = np.array([[-37.8, 5.0, 4.0], [30.0, -1.0, 3.0]])
+    fx, fy = T[0] * np.cos(a[0]), T[0] * np.sin(a[0])
+    m = np.cross(pos, np.column_stack([fx, fy, np.zeros(2)])).sum(0)
+    want = [fx.sum(), fy.sum(), 0.0, m[0], m[1], m[2]]
+    got = thrust_load(T, a, pos)
+    assert got.shape == (1, 6)
+    np.testing.assert_allclose(got[0], want, rtol=1e-12, atol=1e-6)
+    np.testing.assert_allclose(got[0, 3], -(4.0 * fy[0] + 3.0 * fy[1]), rtol=1e-12)
 
-    units = [unit(kind="tunnel", position=[30.0, 0.0, 3.0], max_thrust=1.5e5),
-             unit(kind="azimuth", position=[-37.8, 5.0, 4.0], max_thrust=3e5,
-                  pitch="controllable")]  # fmt: skip
-    s = ThrusterSystem(units)
+
+def _two_units():
+    return ThrusterSystem([unit(kind="tunnel", position=[30.0, 0.0, 3.0], max_thrust=1.5e5),
+                           unit(kind="azimuth", position=[-37.8, 5.0, 4.0], max_thrust=3e5,
+                                pitch="controllable")])  # fmt: skip
+
+
+def test_consistency_per_step_float_methods_equal_the_unit_relations():
+    """Consistency test (the closed loop's per-step forms against the readable relations): the
+    plain-float thrust, commands and 6-DOF load equal each unit's ``thrust_at`` and
+    ``command_for`` and the vectorised :func:`thrust_load` along 50 random actuator steps (one
+    fixed-pitch tunnel, one CP azimuth). Tolerance 1e-14 relative (the same products in another
+    order); loads 1e-12 (sums of terms of both signs)."""
+    s = _two_units()
     st = s.initial_state()
     c, a = st.c.tolist(), st.angle.tolist()
     rng = np.random.default_rng(4)
     for _ in range(50):
         t_cmd = rng.uniform(-4e5, 4e5, 2)
-        a_cmd = np.array([math.pi / 2, rng.uniform(-math.pi, math.pi)])
-        cc = s.commands(t_cmd, a_cmd)
-        assert s.commands_list(t_cmd.tolist()) == pytest.approx(cc.tolist(), rel=1e-14)
-        st = s.step(st, cc, a_cmd, 0.05)
-        c, a = s.step_list(c, a, cc.tolist(), a_cmd.tolist(), 0.05)
-        np.testing.assert_allclose(c, st.c, rtol=1e-14)
-        np.testing.assert_allclose(a, st.angle, rtol=1e-14)
-        th = s.thrust(st)
-        np.testing.assert_allclose(s.thrust_list(c), th, rtol=1e-14)
+        a_cmd = [math.pi / 2, rng.uniform(-math.pi, math.pi)]
+        cc = s.commands_list(t_cmd.tolist())
+        assert cc == pytest.approx(
+            [u.command_for(t) for u, t in zip(s.units, t_cmd, strict=True)], rel=1e-14
+        )
+        c, a = s.step_list(c, a, cc, a_cmd, 0.05)
+        th = s.thrust_list(c)
+        want = [u.thrust_at(u.n_max, ci) if u.pitch == "controllable" else u.thrust_at(ci)
+                for u, ci in zip(s.units, c, strict=True)]  # fmt: skip
+        np.testing.assert_allclose(th, np.clip(want, -s.limit, s.limit), rtol=1e-14)
         assert np.all(np.abs(th) <= s.limit)
-        load = s.load_list(th.tolist(), a)
-        np.testing.assert_allclose(np.array(load)[[0, 1, 5]], s.force(st), rtol=1e-12, atol=1e-6)
-        fy = th * np.sin(st.angle)
-        assert load[3] == pytest.approx(-(3.0 * fy[0] + 4.0 * fy[1]), rel=1e-12)
-        np.testing.assert_allclose(thrust_load_history(s, th[None], st.angle[None])[0], load,
+        np.testing.assert_allclose(s.load_list(th, a), thrust_load(th, a, s.position3),
                                    rtol=1e-12, atol=1e-6)  # fmt: skip
     h = s.histories(np.array([c]), np.array([a]))
-    np.testing.assert_allclose(h["thrust"][0], s.thrust(st), rtol=1e-14)
-    np.testing.assert_allclose(h["power"][0], s.power(st), rtol=1e-14)
-    np.testing.assert_allclose(h["rpm"][0], 60 * s.shaft_speed(st), rtol=1e-14)
+    np.testing.assert_allclose(h["thrust"][0], th, rtol=1e-14)
+
+
+def test_consistency_array_methods_give_what_the_former_array_code_gave():
+    """Consistency test (the merged implementation against the former one): the array methods,
+    now wrappers of the per-step float forms, give what their former numpy code gave — written
+    out here: the exact lag c_cc + (c − c_cc) e^{−Δt/τ_m} toward the clipped command, the
+    azimuth turn clipped to ±rate Δt along the shortest way, [X, Y, N] of the thrusts — along 50
+    random steps. Tolerance 1e-14 relative (the same operations in scalar and array form)."""
+    s = _two_units()
+    st = s.initial_state()
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        t_cmd = rng.uniform(-4e5, 4e5, 2)
+        a_cmd = np.array([math.pi / 2, rng.uniform(-math.pi, math.pi)])
+        cmd = s.commands(t_cmd, a_cmd)
+        want_c = [u.command_for(t) for u, t in zip(s.units, t_cmd, strict=True)]
+        np.testing.assert_allclose(cmd, want_c, rtol=1e-14)
+        cc = np.clip(cmd, -s.c_max, s.c_max)
+        c_want = cc + (st.c - cc) * np.exp(-0.05 / s.tau_m)
+        d = np.mod(a_cmd - st.angle + math.pi, 2 * math.pi) - math.pi
+        a_want = np.where(s.is_azimuth, st.angle + np.clip(d, -s.rate * 0.05, s.rate * 0.05),
+                          st.angle)  # fmt: skip
+        st = s.step(st, cmd, a_cmd, 0.05)
+        np.testing.assert_allclose(st.c, c_want, rtol=1e-14)
+        np.testing.assert_allclose(st.angle, a_want, rtol=1e-14)
+        th = s.thrust(st)
+        fx, fy = th * np.cos(st.angle), th * np.sin(st.angle)
+        pos = s.position
+        np.testing.assert_allclose(
+            s.force(st), [fx.sum(), fy.sum(), np.sum(pos[:, 0] * fy - pos[:, 1] * fx)],
+            rtol=1e-12, atol=1e-6,
+        )  # fmt: skip
+    n = s.shaft_speed(st)
+    np.testing.assert_allclose(n, [st.c[0], s.units[1].n_max], rtol=1e-15)
+    np.testing.assert_allclose(
+        s.power(st), [s.units[0].power_at(n[0]), s.units[1].power_at(n[1], st.c[1])], rtol=1e-14
+    )
