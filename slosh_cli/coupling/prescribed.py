@@ -255,14 +255,8 @@ def merge_timings(into: dict, more: dict) -> dict:
 
 def _particle_acc(ops, gx, gy, pdd, q) -> np.ndarray:
     """Probe particle accelerations (N × n_probes × 3) from ∂p/∂x, ∂p/∂y and p̈ at the probes
-    (N × n_probes each) and q (N × 6): :func:`response.probe_particle_acceleration` for N rows."""
-    x, y, h = ops.xy[:, 0], ops.xy[:, 1], ops.depth
-    a, al = q[:, None, :3], q[:, None, 3:]
-    out = np.empty(gx.shape + (3,))
-    out[..., 0] = -gx / ops.rho - (a[..., 0] + al[..., 1] * h - al[..., 2] * y)
-    out[..., 1] = -gy / ops.rho - (a[..., 1] + al[..., 2] * x - al[..., 0] * h)
-    out[..., 2] = pdd / (ops.rho * ops.g)
-    return out
+    (N × n_probes each) and q (N × 6): :func:`response.euler_particle_acceleration` for N rows."""
+    return rsp.euler_particle_acceleration(ops.xy, ops.depth, ops.rho, ops.g, gx, gy, pdd, q)
 
 
 def _advance_particles(run: TankRun, q: np.ndarray, dt: float) -> None:

@@ -514,18 +514,30 @@ def surface_particle_acceleration(
     fe: FEModel, grads, p: np.ndarray, p_ddot: np.ndarray, q: np.ndarray, depth: float
 ) -> np.ndarray:
     """Fluid particle acceleration (n_fs × 3) [m/s²] at the free-surface DOFs relative to the tank,
-    tank axes, from Euler's equation ρ v̇ = −∇p − ρ a_eff (paper §2.6, docs/design.md §4):
-    horizontal
-    −∂p/∂x/ρ − a_eff,x etc. with a_eff = q[:3] + α × x at z = h; vertical ζ̈ = p̈ / (ρ g).
-    ``grads``: :func:`surface_gradient` of the model; ``depth`` h [m] the still level."""
+    tank axes (:func:`euler_particle_acceleration` at ``fe.fs_xy``). ``grads``:
+    :func:`surface_gradient` of the model; ``depth`` h [m] the still level."""
     Dx, Dy = grads
-    x = fe.fs_xy
-    a, al = q[:3], q[3:]
-    out = np.empty((len(fe.fs), 3))
-    zc = depth  # α × x with x = (x, y, h): only the horizontal parts are needed
-    out[:, 0] = -(Dx @ p) / fe.rho - (a[0] + al[1] * zc - al[2] * x[:, 1])
-    out[:, 1] = -(Dy @ p) / fe.rho - (a[1] + al[2] * x[:, 0] - al[0] * zc)
-    out[:, 2] = p_ddot[fe.fs] / (fe.rho * fe.g)
+    return euler_particle_acceleration(
+        fe.fs_xy, depth, fe.rho, fe.g, Dx @ p, Dy @ p, p_ddot[fe.fs], q
+    )
+
+
+def euler_particle_acceleration(xy, depth, rho, g, dp_dx, dp_dy, p_ddot, q) -> np.ndarray:
+    """Fluid particle acceleration (..., n, 3) [m/s²] at free-surface points ``xy`` (n, 2) [m]
+    relative to the tank, tank axes, from Euler's equation ρ v̇ = −∇p − ρ a_eff (paper §2.6,
+    docs/design.md §4): horizontally v̇_x = −∂p/∂x / ρ − a_eff,x, v̇_y = −∂p/∂y / ρ − a_eff,y with
+    a_eff = q[:3] + α × x at x = (x, y, h) (only its horizontal parts: a_x + α_y h − α_z y,
+    a_y + α_z x − α_x h); vertically ζ̈ = p̈ / (ρ g). ``dp_dx``, ``dp_dy`` [Pa/m] and ``p_ddot``
+    [Pa/s²] at the points (..., n), ``q`` (..., 6) the tank's effective acceleration and angular
+    acceleration (:func:`rigid_to_q`), any leading (time) axes; ``depth`` h [m], ``rho``
+    [kg/m³], ``g`` [m/s²]. The one implementation of the particle acceleration."""
+    q = np.asarray(q, float)
+    a, al = q[..., None, :3], q[..., None, 3:]
+    x, y, h = xy[:, 0], xy[:, 1], depth
+    out = np.empty(np.shape(dp_dx) + (3,))
+    out[..., 0] = -dp_dx / rho - (a[..., 0] + al[..., 1] * h - al[..., 2] * y)
+    out[..., 1] = -dp_dy / rho - (a[..., 1] + al[..., 2] * x - al[..., 0] * h)
+    out[..., 2] = p_ddot / (rho * g)
     return out
 
 
@@ -580,12 +592,7 @@ def probe_particle_acceleration(
     ops: ParticleOps, p: np.ndarray, p_ddot: np.ndarray, q: np.ndarray
 ) -> np.ndarray:
     """Fluid particle acceleration (n_probes × 3) [m/s²] at free-surface probes, relative to the
-    tank, tank axes: Euler's ρ v̇ = −∇p − ρ a_eff (paper §2.6; a_eff = q[:3] + α × x at z = h)
-    horizontally, ζ̈ = p̈/(ρ g) vertically."""
-    a, al = q[:3], q[3:]
-    x, y, h = ops.xy[:, 0], ops.xy[:, 1], ops.depth
-    out = np.empty((len(x), 3))
-    out[:, 0] = -(ops.Gx @ p) / ops.rho - (a[0] + al[1] * h - al[2] * y)
-    out[:, 1] = -(ops.Gy @ p) / ops.rho - (a[1] + al[2] * x - al[0] * h)
-    out[:, 2] = (ops.P @ p_ddot) / (ops.rho * ops.g)
-    return out
+    tank, tank axes: :func:`euler_particle_acceleration` with the probe operators ``ops``."""
+    return euler_particle_acceleration(
+        ops.xy, ops.depth, ops.rho, ops.g, ops.Gx @ p, ops.Gy @ p, ops.P @ p_ddot, q
+    )

@@ -246,6 +246,45 @@ def test_surface_particle_acceleration_vanishes_when_held_heeled():
     assert np.max(np.abs(acc)) < 1e-9 * G
 
 
+def test_consistency_one_particle_acceleration_gives_what_the_three_gave(rect):
+    """Consistency test (the merged implementation against the former ones): the one Euler
+    particle acceleration, at probes (one state), at probes for N rows at once (the modal
+    runs) and at the free-surface nodes, gives the former formula written out here —
+    −∂p/∂x/ρ − (a_x + α_y h − α_z y), −∂p/∂y/ρ − (a_y + α_z x − α_x h), p̈/(ρ g) — for random
+    pressure fields and tank accelerations. Tolerance 1e-12 relative: the same operations."""
+    fe = rect.fe[None]
+    h = rect.properties.depth
+    probes = np.array([[0.0, 0.0], [0.05, 0.3], [-0.08, -0.45]])
+    ops = rsp.particle_operators(fe, probes, h)
+    rng = np.random.default_rng(2)
+    P, PDD, Q = (
+        rng.normal(size=(4, fe.n)) * 1e3,
+        rng.normal(size=(4, fe.n)),
+        rng.normal(size=(4, 6)),
+    )
+
+    def written_out(gx, gy, pdd, xy, q):
+        out = np.empty((len(xy), 3))
+        out[:, 0] = -gx / fe.rho - (q[0] + q[4] * h - q[5] * xy[:, 1])
+        out[:, 1] = -gy / fe.rho - (q[1] + q[5] * xy[:, 0] - q[3] * h)
+        out[:, 2] = pdd / (fe.rho * fe.g)
+        return out
+
+    rows = rsp.euler_particle_acceleration(
+        probes, h, fe.rho, fe.g, (ops.Gx @ P.T).T, (ops.Gy @ P.T).T, (ops.P @ PDD.T).T, Q
+    )
+    Dx, Dy = rsp.surface_gradient(fe)
+    for k in range(4):
+        want = written_out(ops.Gx @ P[k], ops.Gy @ P[k], ops.P @ PDD[k], probes, Q[k])
+        scale = np.abs(want).max()
+        got = rsp.probe_particle_acceleration(ops, P[k], PDD[k], Q[k])
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * scale)
+        np.testing.assert_allclose(rows[k], want, rtol=1e-12, atol=1e-12 * scale)
+        want_fs = written_out(Dx @ P[k], Dy @ P[k], PDD[k][fe.fs], fe.fs_xy, Q[k])
+        got_fs = rsp.surface_particle_acceleration(fe, (Dx, Dy), P[k], PDD[k], Q[k], h)
+        np.testing.assert_allclose(got_fs, want_fs, rtol=1e-12, atol=1e-12 * np.abs(want_fs).max())
+
+
 def test_surface_particle_kinematics_follow_the_modal_solution(rect):
     """Paper §2.6: the horizontal particle velocity and displacement at the free surface (tank
     centre, relative to the tank), integrated from Euler's equation, vs the modal solution
