@@ -214,6 +214,19 @@ def _wall_section_nodes(model: TankModel, fe: FEModel) -> np.ndarray:
     return pos
 
 
+def _elevation_selector(fe: FEModel, rho: float, g: float) -> sp.csr_matrix:
+    """(n_fs × n) operator of the free-surface elevation ζ = p / (ρ g) [m] at the free-surface
+    DOFs of ``fe`` (docs/design.md §4), shared by 3D models and the components of a tank of
+    revolution."""
+    nfs = len(fe.fs)
+    return sp.csr_matrix((np.ones(nfs) / (rho * g), (np.arange(nfs), fe.fs)), shape=(nfs, fe.n))
+
+
+def _node_selector(pos: np.ndarray, weight: np.ndarray, n: int) -> sp.csr_matrix:
+    """(len(pos) × n) operator picking DOF ``pos[i]`` with ``weight[i]`` (0 drops a row)."""
+    return sp.csr_matrix((weight, (np.arange(len(pos)), pos)), (len(pos), n))
+
+
 def postprocessor(model: TankModel, probes=(), g: float | None = None, wall_probes=()) -> Post:
     """Build the output operators of a tank (``probes``: [[x, y], ...] m, tank axes, on the free
     surface; ``wall_probes``: [[x, y, z], ...] m, tank axes, on the wetted walls or bottom —
@@ -228,7 +241,7 @@ def postprocessor(model: TankModel, probes=(), g: float | None = None, wall_prob
     if not model.is_revolution:
         fe = fe0
         nfs = len(fe.fs)
-        sel = sp.csr_matrix((np.ones(nfs) / (rho * g), (np.arange(nfs), fe.fs)), shape=(nfs, fe.n))
+        sel = _elevation_selector(fe, rho, g)
         fs_xy = fe.fs_xy.copy()
         fs_ops = [sel]
         if len(probes) and nfs:
@@ -238,9 +251,7 @@ def postprocessor(model: TankModel, probes=(), g: float | None = None, wall_prob
             probe_ops = [sp.csr_matrix((len(probes), fe.n))]
         wpos = _wall_section_nodes(model, fe)
         wall_xyz = model.mesh.mesh.p[:, fe.dofs[wpos]].T.copy()
-        wall_ops = [
-            sp.csr_matrix((np.ones(len(wpos)), (np.arange(len(wpos)), wpos)), (len(wpos), fe.n))
-        ]
+        wall_ops = [_node_selector(wpos, np.ones(len(wpos)), fe.n)]
     else:
         # free surface sampled at the m = 0 radii × N_THETA angles; wall at θ = 0 and π
         r_fs = np.unique(np.concatenate([c.fe.fs_xy[:, 0] for c in comps]))
@@ -268,9 +279,7 @@ def postprocessor(model: TankModel, probes=(), g: float | None = None, wall_prob
         for c in comps:
             fe = c.fe
             nfs = len(fe.fs)
-            sel = sp.csr_matrix(
-                (np.ones(nfs) / (rho * g), (np.arange(nfs), fe.fs)), shape=(nfs, fe.n)
-            )
+            sel = _elevation_selector(fe, rho, g)
             fac = {None: lambda t: np.ones_like(t), "cos": np.cos, "sin": np.sin}[c.angle]
             Ir = radial_interpolator(fe, R.ravel()) if nfs else sp.csr_matrix((R.size, 0))
             fs_ops.append((sp.diags(fac(TH.ravel())) @ Ir @ sel).tocsr())
@@ -283,7 +292,7 @@ def postprocessor(model: TankModel, probes=(), g: float | None = None, wall_prob
             pos = np.searchsorted(fe.dofs, wnodes)
             pos = np.minimum(pos, fe.n - 1)
             ok = fe.dofs[pos] == wnodes
-            W1 = sp.csr_matrix((ok * 1.0, (np.arange(len(wnodes)), pos)), (len(wnodes), fe.n))
+            W1 = _node_selector(pos, ok * 1.0, fe.n)
             W = sp.vstack([W1 * fac(np.array(0.0)), W1 * fac(np.array(np.pi))]).tocsr()
             wall_ops.append(W)
         fs_ops = fs_ops if len(r_fs) else [sp.csr_matrix((0, c.fe.n)) for c in comps]
