@@ -165,7 +165,7 @@ def _settle(run, q_t: np.ndarray) -> None:
     run.states = states
 
 
-def _bookkeeping(case, p, runs, g: float) -> tuple[object, object, dict]:
+def mass_bookkeeping(case, p, runs, g: float) -> tuple[object, object, dict]:
     """(p_dry, p_frozen, figures): the dry ship and the ship with frozen liquids (module
     docstring), and the displacement balance."""
     v = case.vessel
@@ -252,7 +252,7 @@ def build_coupled(case, base_dir=None) -> CoupledSetup:
     t1 = time.perf_counter()
     g = runs[0].comps[0].fe.g if runs else G
     if runs:
-        p_dry, p_frozen, info = _bookkeeping(case, p, runs, g)
+        p_dry, p_frozen, info = mass_bookkeeping(case, p, runs, g)
     else:
         p_dry = p_frozen = p
         info = {}
@@ -315,7 +315,7 @@ def simulate_coupled(
     :func:`slosh_cli.coupling.energy.coupled_energy`; the numpy loop). ``compiled``: the
     kernel's loop (:meth:`slosh_cli.coupling.kernels.step.Kernel.march`; default: compiled when it
     applies)."""
-    from slosh_cli.coupling.kernels.closed_loop import _Control, dp_from_case, thrust_load_history
+    from slosh_cli.coupling.kernels.closed_loop import DPControl, dp_from_case, thrust_load_history
     from slosh_cli.coupling.kernels.step import Kernel, n_steps_of
     from slosh_cli.coupling.vessel import environment_loads, split_lf_wf
 
@@ -330,7 +330,7 @@ def simulate_coupled(
     has_waves = L["waves"] is not None and p.db is not None
     dp = dp_from_case(case, setup.p_loaded, observer=observer)  # designed for the loaded ship
     n_out = n_steps // sim.output_every + 1
-    ctl = _Control(dp, sim.dt, None, n_out) if dp is not None else None
+    ctl = DPControl(dp, sim.dt, None, n_out) if dp is not None else None
     kernel = Kernel(
         p, sim.dt, setup.method, tanks=setup.tanks, rtol=sim.rtol, max_iter=sim.max_iterations
     )

@@ -176,14 +176,14 @@ def coupled_raos(setup, omega, headings) -> RAOResult:
     frequencies ``omega`` [rad/s] and relative wave headings ``headings`` [rad], with the tanks'
     responses per unit wave amplitude: probe elevation [m/m], wall-probe pressure [Pa/m], base
     shear [N/m], overturning moment [N m/m] and the load on the vessel [N/m, N m/m]."""
-    from slosh_cli.coupling.coupled import _bookkeeping
+    from slosh_cli.coupling.coupled import mass_bookkeeping
     from slosh_cli.vessel.dynamics import excitation_transfer
 
     p_dry = setup.p if setup.coupled else None
     g = setup.tanks.g
     if p_dry is None:  # an uncoupled case: the dry ship all the same
-        p_dry, _, _ = _bookkeeping(setup.case, setup.p_loaded, setup.runs, g)
-    _, p_frozen, _ = _bookkeeping(setup.case, setup.p_loaded, setup.runs, g)
+        p_dry, _, _ = mass_bookkeeping(setup.case, setup.p_loaded, setup.runs, g)
+    _, p_frozen, _ = mass_bookkeeping(setup.case, setup.p_loaded, setup.runs, g)
     resp = [TankResponse(r, g) for r in setup.runs]
     w = np.atleast_1d(np.asarray(omega, float))
     beta = np.atleast_1d(np.asarray(headings, float))

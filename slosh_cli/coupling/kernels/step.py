@@ -233,7 +233,8 @@ class Kernel:
 
     def _march_compiled(self, st, n_steps, ncol, tau, tau_wf, env, waves, output_every,
                         progress, on_block, block, counters):  # fmt: skip
-        """The step loop of :meth:`march` by :func:`slosh_cli.coupling.kernels.compiled._march`, in
+        """The step loop of :meth:`march` by
+        :func:`slosh_cli.coupling.kernels.compiled.march_steps`, in
         blocks of output rows (``on_block`` between them); states in ``st`` (arrays)."""
         from slosh_cli.coupling.kernels import compiled as cm
         from slosh_cli.coupling.kernels.direct_newmark import BETA
@@ -282,7 +283,7 @@ class Kernel:
 
         def march_call(*args):
             t0 = time.thread_time()
-            cm._march(*args)
+            cm.march_steps(*args)
             cpu["march"] += time.thread_time() - t0
 
         def emit(done):
