@@ -12,6 +12,7 @@ ship–tank problem. A kind or a file that cannot be run is listed in ``NOT_RUN_
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import h5py
@@ -308,28 +309,32 @@ def _rect_sway(case, tank, t, res):
 
 
 def _rect_table(path, case, tank, t, res):
-    """Sway accelerogram (paper §5.1, El Centro-like): the free-surface elevation at the probes
-    against the analytic modal solution ü_n + ω_n² u_n = ω_n² c_n a(t) from rest, ζ(y) =
-    −(1/g) Σ u_n sin(k_n y) (Faltinsen & Timokha 2009 ch. 5; docs/tank_response.md §6),
+    """Sway accelerogram (paper §5.1, the 1940 El Centro NS record): the free-surface elevation
+    at the probes against the analytic modal solution ü_n + ω_n² u_n = ω_n² c_n a(t) from rest,
+    ζ(y) = −(1/g) Σ u_n sin(k_n y) (Faltinsen & Timokha 2009 ch. 5; docs/tank_response.md §6),
     integrated here by scipy's exact solution for a piecewise-linear input (the table is read
-    and linearly interpolated here, as the case file says: t [s], a [g]) with the tank-axes
-    acceleration a = −a_body (body sway +y is tank −y).
+    and linearly interpolated here, as the case file says: t [s], a [g]; CSV or whitespace
+    columns) with the tank-axes acceleration a = −a_body (body sway +y is tank −y).
 
-    The record is broadband (Kanai–Tajimi, ω_g = 15.6 rad/s): the transverse modes n ≥ 3
+    The record is broadband (most of its energy above 3 rad/s): the transverse modes n ≥ 3
     (ω ≥ 2.1 rad/s) are resolved by only a few elements per wavelength at the case's default mesh
-    and drift apart undamped (measured: 17 % of the peak at the end of the record). So: the
-    sloshing band — both signals through the same zero-phase 6th-order Butterworth low-pass at
-    1.6 rad/s, between the 1st (1.13 rad/s) and 3rd (2.15 rad/s) transverse modes — within 5 % of
-    its peak (the FE ω₁ is 0.11 % high: ≈ 0.04 rad of phase over the 30 s, ≈ 4 %; measured
-    2.7 %), and the peak |ζ| of the whole signal within 5 % (measured 2 %)."""
+    and drift apart undamped, so the whole signal is not compared (its peak differs by 13 % at
+    y = 5 m, measured; 2 % at the walls). The sloshing band is: both signals through the same
+    zero-phase 6th-order Butterworth low-pass at 1.6 rad/s, between the 1st (1.13 rad/s) and 3rd
+    (2.15 rad/s) transverse modes. Its peak within 5 % (measured ≤ 2.1 %) and its history within
+    8 % of that peak: the FE ω₁ is 0.11 % high, ≈ 0.067 rad of phase at the end of the 53.7 s
+    record, ≈ 7 % of the peak at most (measured 4.3–4.6 %)."""
     m = tank.motion
     assert m.columns.get("sway_acc"), "the check is written for a sway acceleration table"
     lines = [ln for ln in (path.parent / m.file).read_text().splitlines() if ln[:1] != "#"]
-    header = [c.strip() for c in lines[0].split(",")]
+    sep = "," if "," in lines[0] else None  # CSV, or whitespace columns ("t [s]  ag [g]")
+    header = [
+        c.strip() for c in (lines[0].split(",") if sep else re.findall(r"\S+ \[[^]]*\]", lines[0]))
+    ]
     tcol = next(i for i, c in enumerate(header) if c.split()[0] == m.columns["time"])
     acol = next(i for i, c in enumerate(header) if c.split()[0] == m.columns["sway_acc"])
     assert header[tcol].endswith("[s]") and header[acol].endswith("[g]"), header
-    data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:] if ln.strip()])
+    data = np.array([[float(v) for v in ln.split(sep)] for ln in lines[1:] if ln.strip()])
     a_tank = -G * data[:, acol] * m.scale
     W, h = tank.geometry.width, tank.fill * tank.geometry.height
     _, k, wn, cn = rect_modes(W, h, 60)
@@ -345,10 +350,10 @@ def _rect_table(path, case, tank, t, res):
         ref = -(np.sin(k * y) @ u) / G
         got = res["probe_elevation"][:, j]
         assert np.abs(ref).max() > 0.05, "the record moves the surface"
-        assert np.abs(got).max() == pytest.approx(np.abs(ref).max(), rel=0.05), y
         ref_lo, got_lo = signal.filtfilt(*low, ref), signal.filtfilt(*low, got)
+        assert np.abs(got_lo).max() == pytest.approx(np.abs(ref_lo).max(), rel=0.05), y
         err = np.abs(got_lo - ref_lo).max() / np.abs(ref_lo).max()
-        assert err < 0.05, (y, err)
+        assert err < 0.08, (y, err)
 
 
 # --------------------------------------------------------------------------- ship runs
