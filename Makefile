@@ -13,7 +13,7 @@ JOBS   ?= 2
 XDIST  := -n $(JOBS) --dist loadfile
 PAR    := OMP_NUM_THREADS=1
 
-.PHONY: install run test test-fast test-slow mutants bench lint clean regression-update
+.PHONY: install run paper test test-fast test-slow mutants bench lint clean regression-update
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -26,6 +26,24 @@ install: $(STAMP)
 ## run: the baseline case: natural sloshing modes of the paper's rectangular tank, with pictures
 run: install
 	$(BIN)/slosh modes cases/paper_rect_tank.yaml --plot outputs/modes
+
+## paper: the seed paper's studies (cases/paper/README.md, docs/paper.md) into outputs/paper/:
+## the single runs, then each sweep on JOBS worker processes, then the figures from the HDF5
+## results. PAPER_OPTS=--quiet hides the progress; a re-run skips the finished sweep cases.
+PAPER  := outputs/paper
+SWEEPS := hs wave_direction wind_direction current_direction cylinder_fill hemisphere_vs_cylinder \
+          thrusters kim_fill
+paper: install
+	mkdir -p $(PAPER)
+	$(BIN)/slosh run cases/paper_rect_elcentro.yaml -o $(PAPER)/elcentro --overwrite $(PAPER_OPTS)
+	$(BIN)/slosh run cases/paper/supply80_baseline.yaml -o $(PAPER)/baseline --overwrite $(PAPER_OPTS)
+	$(BIN)/slosh rao cases/paper/supply80_baseline.yaml -o $(PAPER)/baseline_rao --overwrite -n 300 $(PAPER_OPTS)
+	$(BIN)/slosh rao cases/paper/kim_ship.yaml -o $(PAPER)/kim_rao --overwrite -n 300 $(PAPER_OPTS)
+	for s in $(SWEEPS); do \
+	  f=cases/paper/$$s.yaml; test -f $$f || f=cases/paper/$${s}_sweep.yaml; \
+	  $(BIN)/slosh sweep $$f -o $(PAPER)/$$s -j $(JOBS) $(PAPER_OPTS) || exit $$?; \
+	done
+	$(BIN)/python -m slosh_cli.plots.paper $(PAPER)
 
 ## test: the WHOLE test suite, slow acceptance checks included (what CI runs: .ci/run)
 test: install
