@@ -3,7 +3,7 @@
 # and its mirror image, two bow tunnels) carrying the R = 6 m cylindrical tank completely filled
 # (beta = 1, as the paper). The base of thrusters_sweep.yaml (thrusters.enabled true | false).
 name: paper-dp
-simulation: {duration: 900.0, dt: 0.02, seed: 1, output_every: 5}
+simulation: {duration: 600.0, dt: 0.02, seed: 1, output_every: 5}
 vessel: {database: supply80}
 tanks:
   - name: cargo

@@ -63,7 +63,7 @@ def _short(data: dict, duration: float, mesh: float | None = 2.0) -> dict:
     out["plots"] = False
     out["snapshots"] = [s for s in out.get("snapshots", []) if s <= duration]
     if d.get("vessel") is not None:
-        out["field_interval"] = max(duration / 2, 0.5)
+        out["field_interval"] = min(duration / 2, 5.0)
     return d
 
 
@@ -181,8 +181,8 @@ def test_the_largest_free_surface_pressure_rises_with_hs(tmp_path):
     and the liquid's linear responses; the mean drift (∝ Hs²) only adds. So the whole history
     of ζ scales with Hs, up to the nonlinear (Coriolis, cross-flow) terms of a few per cent:
     its maximum rises strictly, and by more than 1.5× from Hs = 1 m to 2 m and 1.3× from 2 m to
-    3 m (linear: 2× and 1.5×). A wrong sign or a missing factor of the wave load would not
-    give this ordering with these ratios."""
+    3 m (linear: 2× and 1.5×; measured 1.99× and 1.49×). A load that did not scale with the
+    wave amplitude would fail the ratios."""
     peaks = []
     for hs in (1.0, 2.0, 3.0):
         d = _base(240.0, waves={"hs": hs})
@@ -197,13 +197,13 @@ def test_beam_sea_gives_the_largest_roll(tmp_path):
     """Paper Fig. 8 and §5.2.2: over the wave directions 0–180° the roll is largest in beam
     seas (90°).
 
-    Robust in our model: for a slender hull the roll excitation moment of a long-crested wave
-    grows as sin β (only the transverse wave slope rolls the ship) and, at the oblique
-    headings, is reduced further by the phase variation along the 80 m hull; the roll RAO
-    itself does not depend on β at zero speed. With one seed (the same phases at every β) the
-    roll's standard deviation after the start-up therefore orders as |sin β|: 90° largest,
-    0° and 180° (head and following) with no roll excitation at all (< 5 % of the beam sea's:
-    only the yaw–roll coupling of the asymmetric drift and round-off)."""
+    Robust in our model: the roll excitation of a long-crested sea on a hull symmetric port and
+    starboard vanishes in head and following seas (0°, 180°) and is largest across the ship
+    (90°), where the whole transverse wave slope acts; at zero speed the roll RAO has no other
+    dependence on β. With one seed (the same phases at every β) the roll's standard deviation
+    after the start-up is therefore largest at 90° and below 5 % of it at 0° and 180° (only
+    round-off and the yaw–roll coupling of the drift; measured 0.04 %); measured 0.85 of the
+    beam sea's at 45° and 135°."""
     sig = {}
     for beta in (0, 45, 90, 135, 180):
         d = _base(300.0, waves={"direction_deg": beta})
@@ -225,8 +225,8 @@ def test_coupling_lowers_the_roll_of_the_baseline_ship(tmp_path):
     ρ_l i_T / (ρ ∇) = 820 · (50 · 12³/12) / (1025 · 6000) = 0.96 m: the roll resonance moves to
     0.55 rad/s (`slosh rao`), away from the sea's peak 2π/8.7 = 0.72 rad/s, and the roll
     falls (frequency domain: 4σ 4.9° coupled against 19° frozen, docs/paper.md). Asserted:
-    the coupled standard deviation below 0.7 of the frozen one over 600 s (one realisation's
-    spread of σ over 600 s is ≈ 10 %)."""
+    the coupled standard deviation below 0.7 of the frozen one over 600 s (measured 0.40; one
+    realisation's spread of σ over 600 s is ≈ 10 %)."""
     d = _base(600.0)
     d["outputs"]["uncoupled_reference"] = True
     with _run(d, PAPER / "supply80_sweep_base.yaml", tmp_path, "coupled") as f:
@@ -244,8 +244,8 @@ def test_hemisphere_and_cylinder_of_equal_volume_move_the_ship_alike(tmp_path):
     Robust in our model: 49.5 m³ of oil (41 t) is 0.66 % of the ship's 6150 t, and its
     free-surface moment (π R⁴/4 = 64 m⁴ for the cylinder, ≤ that for the hemisphere's smaller
     surface) lowers GM by ρ_l i / (ρ ∇) ≤ 0.009 m: either tank changes the roll by well under
-    1 %, so the two rolls agree within 1 % of each other over the same sea (measured at the
-    default mesh in docs/paper.md)."""
+    1 %, so the two rolls agree within 1 % of each other over the same sea (measured: 2e-5
+    relative)."""
     data, _, _ = read_yaml(PAPER / "supply80_hemisphere.yaml")
     sig = []
     for geo, fill in (
