@@ -31,7 +31,7 @@ run: install
 ## the single runs, then each sweep on JOBS worker processes, then the figures from the HDF5
 ## results. PAPER_OPTS=--quiet hides the progress; a re-run skips the finished sweep cases.
 PAPER  := outputs/paper
-SWEEPS := hs wave_direction wind_direction current_direction cylinder_fill hemisphere_vs_cylinder \
+SWEEPS := coupling hs wave_direction wind_direction current_direction cylinder_fill hemisphere_vs_cylinder \
           thrusters kim_fill
 paper: install
 	mkdir -p $(PAPER)

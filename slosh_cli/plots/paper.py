@@ -8,6 +8,7 @@ docs/sweep.md) and writes into ``OUTPUTS``:
 
 * ``fig05_pressure_roll.png`` — the free-surface pressure p = ρ g ζ at the wall probe and the
   roll, coupled against the frozen-liquid ship (paper Fig. 5);
+* ``fig05_coupling.png`` — the same, coupled against uncoupled over several realisations;
 * ``fig04_kim_roll.png`` — the Kim et al. ship's roll at 20 % and 50 % filling, coupled and
   frozen, and the significant roll 4σ (paper Fig. 4b–d);
 * ``fig07_hs.png``, ``fig08_directions.png`` — the largest free-surface pressure at the wall
@@ -256,6 +257,24 @@ def _motion_bars(ax, sts: list[tuple[str, dict]], dofs, stat="sig"):
     ax.legend(fontsize=8)
 
 
+def fig_coupling(st: dict, out: Path) -> Path:
+    """Paper Fig. 5 over several realisations: the largest free-surface pressure and the
+    significant motions (wave-frequency part), coupled against uncoupled."""
+    groups = [(f"coupled: {p['label']}", p["cases"]) for p in st["points"]]
+    fig, ax = plt.subplots(1, 2, figsize=(11, 3.4), gridspec_kw={"width_ratios": [1, 3]})
+    for k, (_lab, cs) in enumerate(groups):
+        v = np.array([_tank(c)["p_max"] for c in cs]) / 1e3
+        ax[0].bar(
+            k, v.mean(), 0.6, yerr=v.std(ddof=1) if v.size > 1 else 0, capsize=3, color=f"C{k}"
+        )
+    ax[0].set_xticks(range(len(groups)), [g[0] for g in groups], fontsize=8)
+    ax[0].set(ylabel="max p = ρgζ [kPa]", title="free-surface pressure, wall")
+    ax[0].grid(alpha=0.3, axis="y")
+    _motion_bars(ax[1], groups, SIX, "sig_wf")
+    ax[1].set(ylabel="4σ (wave-frequency part)", title="motions")
+    return _save(fig, out / "fig05_coupling.png")
+
+
 def fig_fill(st: dict, out: Path) -> Path:
     """Paper Fig. 11: significant roll (coupled) against the cylinder's filling β."""
     x = np.array([p["value"] for p in st["points"]], float)
@@ -342,6 +361,7 @@ def make_all(outputs: str | Path) -> list[Path]:
             }
     sweeps = {}
     for name in (
+        "coupling",
         "hs",
         "wave_direction",
         "wind_direction",
@@ -366,6 +386,8 @@ def make_all(outputs: str | Path) -> list[Path]:
         if name == "kim_fill":
             f2["frozen_roll_4sigma"] = lambda c: c["frozen_roll"]["sig"]
         numbers[name] = {"key": st["key"], "points": _summary(st, f2)}
+    if "coupling" in sweeps:
+        written.append(fig_coupling(sweeps["coupling"], out))
     if "hs" in sweeps:
         written.append(fig_hs(sweeps["hs"], out))
     dirs = {
