@@ -13,7 +13,7 @@ JOBS   ?= 2
 XDIST  := -n $(JOBS) --dist loadfile
 PAR    := OMP_NUM_THREADS=1
 
-.PHONY: install run paper test test-fast test-slow mutants bench lint clean regression-update
+.PHONY: install run paper paper-elcentro paper-baseline paper-rao test test-fast test-slow mutants bench lint clean regression-update
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -28,22 +28,28 @@ run: install
 	$(BIN)/slosh modes cases/paper_rect_tank.yaml --plot outputs/modes
 
 ## paper: the seed paper's studies (cases/paper/README.md, docs/paper.md) into outputs/paper/:
-## the single runs, then each sweep on JOBS worker processes, then the figures from the HDF5
-## results. PAPER_OPTS=--quiet hides the progress; a re-run skips the finished sweep cases.
+## the single runs, slosh rao of both ships and every sweep as JOBS parallel jobs (one worker
+## process each, the longest first), then the figures from the HDF5 results.
+## PAPER_OPTS=--quiet hides the progress; a re-run skips the finished sweep cases.
 PAPER  := outputs/paper
-SWEEPS := coupling hs wave_direction wind_direction current_direction cylinder_fill hemisphere_vs_cylinder \
-          thrusters kim_fill
+SWEEPS := cylinder_fill thrusters kim_fill coupling hs wave_direction wind_direction \
+          current_direction hemisphere_vs_cylinder
+PAPER_JOBS := paper-baseline $(addprefix paper-sweep-,$(SWEEPS)) paper-elcentro paper-rao
 paper: install
 	mkdir -p $(PAPER)
+	$(MAKE) --no-print-directory -j $(JOBS) $(PAPER_JOBS)
+	$(BIN)/python -m slosh_cli.plots.paper $(PAPER)
+
+paper-elcentro:
 	$(BIN)/slosh run cases/paper_rect_elcentro.yaml -o $(PAPER)/elcentro --overwrite $(PAPER_OPTS)
+paper-baseline:
 	$(BIN)/slosh run cases/paper/supply80_baseline.yaml -o $(PAPER)/baseline --overwrite $(PAPER_OPTS)
+paper-rao:
 	$(BIN)/slosh rao cases/paper/supply80_baseline.yaml -o $(PAPER)/baseline_rao --overwrite -n 300 $(PAPER_OPTS)
 	$(BIN)/slosh rao cases/paper/kim_ship.yaml -o $(PAPER)/kim_rao --overwrite -n 300 $(PAPER_OPTS)
-	for s in $(SWEEPS); do \
-	  f=cases/paper/$$s.yaml; test -f $$f || f=cases/paper/$${s}_sweep.yaml; \
-	  $(BIN)/slosh sweep $$f -o $(PAPER)/$$s -j $(JOBS) $(PAPER_OPTS) || exit $$?; \
-	done
-	$(BIN)/python -m slosh_cli.plots.paper $(PAPER)
+paper-sweep-%:
+	f=cases/paper/$*.yaml; test -f $$f || f=cases/paper/$*_sweep.yaml; \
+	$(BIN)/slosh sweep $$f -o $(PAPER)/$* -j 1 $(PAPER_OPTS)
 
 ## test: the WHOLE test suite, slow acceptance checks included (what CI runs: .ci/run)
 test: install

@@ -1,9 +1,10 @@
 # Mitra et al. 2012 §5.3.1 (Fig. 11): supply80 with the upright cylindrical oil tank of radius
 # 6 m (height 8 m: lost in the paper's text, as cases/paper_cylinder_tank.yaml) in place of the
 # rectangular one, in the §5.2 baseline sea; the base of cylinder_fill_sweep.yaml (fill 0.2-1.0).
-# Mesh and outputs as supply80_sweep_base.yaml.
+# Mesh and outputs as supply80_sweep_base.yaml; 1200 s, not 1800 s: the full tank (fill 1.0, no
+# free surface) needs the direct solver, ~30x slower per step than the modal one.
 name: paper-cylinder
-simulation: {duration: 1800.0, dt: 0.02, seed: 1}
+simulation: {duration: 1200.0, dt: 0.02, seed: 1}
 vessel: {database: supply80}
 tanks:
   - name: cargo
