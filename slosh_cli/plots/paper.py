@@ -377,6 +377,7 @@ def make_all(outputs: str | Path) -> list[Path]:
         "p_max_Pa": lambda c: _tank(c)["p_max"] if "p_max" in _tank(c) else float("nan"),
         **{f"{d}_4sigma": (lambda c, d=d: c[d]["sig"]) for d in SIX},
         **{f"{d}_max": (lambda c, d=d: c[d]["max"]) for d in SIX},
+        **{f"{d}_4sigma_wf": (lambda c, d=d: c[d].get("sig_wf", float("nan"))) for d in SIX},
         "shear_y_max_N": lambda c: _tank(c)["shear_max"][1],
         "moment_x_max_Nm": lambda c: _tank(c)["moment_max"][0],
         "moment_y_max_Nm": lambda c: _tank(c)["moment_max"][1],
