@@ -469,6 +469,8 @@ class ResultWriter:
         bound = self._bounds.get(name)
         if bound is None or (bound.rise is None and bound.drop is None):
             return
+        if len(t) == 0:  # a block with no row of this dataset (fields at their own stride)
+            return
         x = np.asarray(block, dtype=float).reshape(len(t), -1)
         if x.shape[1] == 0:
             return

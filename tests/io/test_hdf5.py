@@ -208,6 +208,23 @@ def test_free_surface_beyond_ullage_warns_and_beyond_ten_heights_fails(tmp_path)
     assert "10 x the tank height 1 m" in msg
 
 
+def test_a_field_block_with_no_row_is_written_and_tracked(tmp_path):
+    """Fields at their own stride: a block of output rows may hold no field row (a field
+    interval longer than the block). The empty block is appended (nothing changes), the next
+    one is tracked: its rise above the ullage still warns with its time."""
+    case = load_case(write_case(tmp_path))
+    xy = np.array([[0.0, 0.25], [0.1, -0.3]])
+    with ResultWriter(tmp_path / "a.h5", case) as w:
+        w.add_static("tanks/box/free_surface_xy", xy, "m", "points")
+        w.extend_field("tanks/box", np.zeros(0), {"free_surface_elevation": np.zeros((0, 2))})
+        w.extend_field("tanks/box", np.array([5.0]), {"free_surface_elevation": [[0.6, 0.0]]})
+    with h5py.File(tmp_path / "a.h5") as f:
+        assert f["tanks/box/field_time"][()].tolist() == [5.0]
+        assert f["tanks/box/free_surface_elevation"].shape == (1, 2)
+    warnings = list(_attrs(tmp_path / "a.h5")["warnings"])
+    assert any("largest rise 0.6 m at t = 5 s" in m for m in warnings), warnings
+
+
 def test_warnings_are_stored_also_in_an_incomplete_file(tmp_path):
     path = tmp_path / "w.h5"
     with ResultWriter(path) as w:
