@@ -7,7 +7,7 @@
 # The base of kim_fill_sweep.yaml (20 % and 50 % filling).
 name: paper-kim
 simulation: {duration: 1800.0, dt: 0.02, seed: 1}
-vessel: {database: cases/paper/data/kim_hull.h5}   # relative to the working directory (the repository root)
+vessel: {database: data/kim_hull.h5}   # relative to this file, as every file a case names
 tanks:
   - name: art
     geometry: {type: rectangular, length: 2.8, width: 13.7, height: 2.4}

@@ -101,7 +101,7 @@ def vessel_natural_periods(case) -> dict[str, float]:
     from slosh_cli.vessel.dynamics import natural_frequency
     from slosh_cli.vessel.hydro.database import load_database
 
-    db = load_database(v.database)
+    db = load_database(v.database, case.base_dir)
     for name, i in zip(names, (2, 3, 4), strict=True):
         if name in v.dofs and db.hydrostatic_stiffness[i, i] > 0:
             out[name] = 2 * math.pi / natural_frequency(db, i)
@@ -187,7 +187,7 @@ def _wave_checks(case, warnings: list[str], base_dir=None) -> None:
         return
     from slosh_cli.vessel.hydro.database import load_database
 
-    db = load_database(v.database)
+    db = load_database(v.database, case.base_dir)
     if w.depth < db.draught:
         raise SloshInputError(
             f"environment.waves.depth = {w.depth:g} m is less than the draught "
@@ -284,5 +284,5 @@ def _coupled_checks(case) -> None:
     if case.vessel.type == "database":
         from slosh_cli.vessel.hydro.database import load_database
 
-        db = load_database(case.vessel.database)
+        db = load_database(case.vessel.database, case.base_dir)
     check_tanks_in_ship(case, db)

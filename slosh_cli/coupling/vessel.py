@@ -188,7 +188,7 @@ def params_from_case(case, *, omega_peak: float | None = None) -> VesselParams:
         return params_lumped(v.mass, v.damping, v.stiffness, free=np.array(v.free_mask))
     from slosh_cli.vessel.hydro.database import load_database
 
-    db = load_database(v.database)
+    db = load_database(v.database, case.base_dir)
     env = case.environment
     cur = current_settings(db, env.current) if env is not None and env.current else None
     wnd = wind_settings(db, env.wind) if env is not None and env.wind else None

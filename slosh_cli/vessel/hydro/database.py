@@ -163,9 +163,13 @@ def builtin_path(name: str) -> Path:
     return Path(str(resources.files("slosh_cli") / "data" / f"{name}.h5"))
 
 
-def load_database(name_or_path: str | Path) -> HydroDatabase:
-    """Load a built-in database by name (``"supply80"``) or a file written by ``slosh hydro``."""
+def load_database(name_or_path: str | Path, base_dir: str | Path | None = None) -> HydroDatabase:
+    """Load a built-in database by name (``"supply80"``) or a file written by ``slosh hydro``.
+    A relative path is taken from ``base_dir`` (the case file's folder, as every other file a
+    case names) when it is there, else from the working directory."""
     p = Path(name_or_path)
+    if base_dir is not None and not p.is_absolute() and (Path(base_dir) / p).is_file():
+        p = Path(base_dir) / p
     if p.suffix in (".h5", ".hdf5") or p.is_file():
         return read_database(p)
     builtin = builtin_path(str(name_or_path))

@@ -88,3 +88,28 @@ def test_regenerate_supply80_reproduces_committed_file(tmp_path):
     ):
         a, b = getattr(new, name), getattr(committed, name)
         assert np.allclose(a, b, rtol=1e-6, atol=1e-9 * np.abs(b).max()), name
+
+
+def test_a_database_path_is_taken_from_the_case_file_folder(tmp_path, monkeypatch):
+    """``vessel.database: db.h5`` in a case file is the file beside the case (as motion and wave
+    tables are), whatever the working directory; a name that is neither is exit 2."""
+    import shutil
+
+    from slosh_cli.config import load_case
+    from slosh_cli.coupling.vessel import params_from_case
+
+    folder = tmp_path / "study"
+    folder.mkdir()
+    shutil.copy(builtin_path("supply80"), folder / "db.h5")
+    case_file = folder / "ship.yaml"
+    case_file.write_text(
+        "name: s\nsimulation: {duration: 1.0, dt: 0.02}\nvessel: {database: db.h5}\n"
+    )
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    p = params_from_case(load_case(case_file))
+    assert p.db is not None and p.db.draught == read_database(builtin_path("supply80")).draught
+    assert load_database("db.h5", folder).draught == p.db.draught
+    with pytest.raises(SloshInputError, match="db.h5: hydrodynamic database not found"):
+        load_database("db.h5")  # not in the working directory
