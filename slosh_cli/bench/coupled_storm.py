@@ -135,6 +135,7 @@ def bench_coupled(hours: float = 3.0, echo=print) -> dict:
         cache = tmp / "cache"
         # the compiled kernel is cached by numba on disk: compile it before anything is timed
         _run(tmp, "compile", tmp / "other-cache", duration=2.0)
+        _run(tmp, "compile-ship", tmp / "other-cache", duration=2.0, ship=True)
         cold = _run(tmp, "cold", cache, duration=60.0)
         warm = {h: _run(tmp, f"warm{h}", cache, duration=3600.0 * h) for h in (1, 2)}
         full = _run(tmp, "full", cache, duration=duration)
