@@ -97,14 +97,14 @@
 # ------------------------------------------------------------------ vessel: restoring, damping
 - name: rhs-restoring-sign
   file: slosh_cli/vessel/dynamics.py
-  original: "- p.D_nu @ nu_t - p.G @ eta -"
-  replacement: "- p.D_nu @ nu_t + p.G @ eta -"
+  original: "- (p.D_nu + p.D_L) @ nu_t - p.G @ eta"
+  replacement: "- (p.D_nu + p.D_L) @ nu_t + p.G @ eta"
   physics: "hydrostatic restoring −G η in the equations of motion (Fossen 2011 eq. 7.1)"
   tests: [tests/vessel/test_dynamics.py]
 - name: rhs-damping-sign
   file: slosh_cli/vessel/dynamics.py
-  original: "tau = np.asarray(tau_ext, float) - p.D_nu @ nu_t"
-  replacement: "tau = np.asarray(tau_ext, float) + p.D_nu @ nu_t"
+  original: "+ u[6:] - (p.D_nu + p.D_L) @ nu_t"
+  replacement: "+ u[6:] + (p.D_nu + p.D_L) @ nu_t"
   physics: "linear damping −D ν in the equations of motion (Fossen 2011 eq. 7.1)"
   tests: [tests/vessel/test_dynamics.py]
 - name: linear-restoring-sign
@@ -213,8 +213,8 @@
   tests: [tests/vessel/test_allocation.py]
 - name: thruster-force-yaw-arm
   file: slosh_cli/vessel/thrusters.py
-  original: "np.sum(pos[:, 0] * fy - pos[:, 1] * fx)"
-  replacement: "np.sum(pos[:, 0] * fy + pos[:, 1] * fx)"
+  original: "(fy * pos[:, 0] - fx * pos[:, 1]).sum(-1)"
+  replacement: "(fy * pos[:, 0] + fx * pos[:, 1]).sum(-1)"
   physics: "delivered yaw moment N = Σ l_x Y − l_y X of the units"
   tests: [tests/vessel/test_thrusters.py]
 - name: thruster-load-roll-arm
@@ -268,9 +268,9 @@
   physics: "the liquid's frozen mass taken out of the loaded ship (dry ship = loaded − liquids)"
   tests: [tests/coupling/test_coupled.py]
 - name: coupling-newmark-D
-  file: slosh_cli/coupling/kernels/tank_set.py
-  original: "self.D = 1.0 / (1.0 + z * om * dt + b * lam)"
-  replacement: "self.D = 1.0 / (1.0 + z * om * dt + 2.0 * b * lam)"
+  file: slosh_cli/coupling/kernels/modal_newmark.py
+  original: "self.D = 1.0 / (1.0 + self.cg * self.two_zw + self.b * lam)"
+  replacement: "self.D = 1.0 / (1.0 + self.cg * self.two_zw + 2.0 * self.b * lam)"
   physics: "the Newmark factor 1/(1 + ζωΔt + βΔt²λ) of the modal tanks inside the coupled step"
   tests: [tests/coupling/test_coupled.py]
 - name: coupling-closure-sign

@@ -260,26 +260,12 @@ def _dot6(W, x, o, e):
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def _correct(ec, vc, ac, esc, vsc, Gq, q, Dd, lam, two_zw, o, e, bb, half):
-    """η̈ = D (Γ q − λ η* − 2ζω η̇*), η = η* + βΔt² η̈, η̇ = η̇* + Δt/2 η̈ over modes o … e − 1."""
-    g0, g1, g2, g3, g4, g5 = Gq[0, o:e], Gq[1, o:e], Gq[2, o:e], Gq[3, o:e], Gq[4, o:e], Gq[5, o:e]
-    q0, q1, q2, q3, q4, q5 = q[0], q[1], q[2], q[3], q[4], q[5]
-    E, V, A, ES, VS = ec[o:e], vc[o:e], ac[o:e], esc[o:e], vsc[o:e]
-    D, L, Z = Dd[o:e], lam[o:e], two_zw[o:e]
-    for kk in range(E.size):
-        f = g0[kk] * q0 + g1[kk] * q1 + g2[kk] * q2 + g3[kk] * q3 + g4[kk] * q4 + g5[kk] * q5
-        a1 = D[kk] * (f - L[kk] * ES[kk] - Z[kk] * VS[kk])
-        E[kk] = ES[kk] + bb * a1
-        V[kk] = VS[kk] + half * a1
-        A[kk] = a1
-
-
-@njit(cache=True, fastmath=True, error_model="numpy")
 def _correct_predict(ec, vc, ac, esc, vsc, Gq, q, Dd, lam, two_zw, o, e, bb, half, dt, c1, W0t,
                      W1t, damped, out6):  # fmt: skip
-    """:func:`_correct` of this step, then in the same pass over the modes the predictors of the
-    next one (:func:`_predict`) and their loads W0 η* (+ W1 η̇*) (:func:`_dot6`), added to
-    ``out6``: one sweep of the mode arrays per step instead of three."""
+    """The correction of this step, η̈ = D (Γ q − λ η* − 2ζω η̇*), η = η* + βΔt² η̈,
+    η̇ = η̇* + Δt/2 η̈ over modes o … e − 1, then in the same pass the predictors of the next one
+    (:func:`_predict`) and their loads W0 η* (+ W1 η̇*) (:func:`_dot6`), added to ``out6``: one
+    sweep of the mode arrays per step instead of three."""
     g0, g1, g2, g3, g4, g5 = Gq[0, o:e], Gq[1, o:e], Gq[2, o:e], Gq[3, o:e], Gq[4, o:e], Gq[5, o:e]
     w0, w1, w2 = W0t[0, o:e], W0t[1, o:e], W0t[2, o:e]
     w3, w4, w5 = W0t[3, o:e], W0t[4, o:e], W0t[5, o:e]
