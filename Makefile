@@ -26,6 +26,7 @@ install: $(STAMP)
 ## run: the baseline case: natural sloshing modes of the paper's rectangular tank, with pictures
 run: install
 	$(BIN)/slosh modes cases/paper_rect_tank.yaml --plot outputs/modes
+	$(BIN)/slosh run cases/supply80_coupled_tank.yaml -o outputs/baseline --overwrite
 
 ## paper: the seed paper's studies (cases/paper/README.md, docs/paper.md) into outputs/paper/:
 ## the single runs, slosh rao of both ships and every sweep as JOBS parallel jobs (one worker
