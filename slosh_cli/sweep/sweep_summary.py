@@ -170,7 +170,8 @@ def _points(s: dict) -> dict:
             if len(sel):
                 m[i] = sel.mean(axis=0)
             if len(sel) > 1:
-                d[i] = sel.std(axis=0, ddof=1)
+                with np.errstate(invalid="ignore"):  # an infinite statistic has no spread: NaN
+                    d[i] = sel.std(axis=0, ddof=1)
         mean[stat], std[stat] = m, d
     return {
         "point": np.array(pts, dtype=int),
