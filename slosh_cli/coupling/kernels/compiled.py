@@ -186,11 +186,22 @@ def nonlinear_function(p):
 
 
 # --------------------------------------------------------------------------- wave loads
+#: steps between two exact evaluations of the wave phasors in :func:`_wave_loads`
+ANCHOR = 64
+
+
 @njit(cache=True, error_model="numpy")
 def _wave_loads(t, x, y, psi, beta, omega, k, cb, sb, a_re, a_im, grid, F_re, F_im, D, drift,
-                mirror, out1, out2):  # fmt: skip
+                mirror, out1, out2, zc, zs, rc, rs, track):  # fmt: skip
     """Per-step first-order and Newman drift loads (6,) each at the pose (x, y, ψ) and time t
-    (:meth:`slosh_cli.vessel.wave_loads.WaveLoadTable.at`, the reference), into out1, out2."""
+    (:meth:`slosh_cli.vessel.wave_loads.WaveLoadTable.at`, the reference), into out1, out2.
+
+    The phasors e^{i(ω_j t − k_j·r)} of the components are kept in (zc, zs) from one step to the
+    next: with ``track[0]`` = 0 they are evaluated (cos, sin), else last step's are turned by
+    e^{iω_j Δt} (rc, rs) and e^{−ik_j·Δr} (Δr from the pose ``track[1:3]`` of the last call) — one
+    complex product each instead of a cosine and a sine, as exact (the rounding of a product,
+    2e-16, against that of cos(ω t) at ω t ~ 10⁴ rad, 1e-12); the caller re-evaluates every
+    :data:`ANCHOR` steps and at the start of each call."""
     ng = grid.size
     P_re = np.zeros(6)
     P_im = np.zeros(6)
@@ -213,8 +224,22 @@ def _wave_loads(t, x, y, psi, beta, omega, k, cb, sb, a_re, a_im, grid, F_re, F_
             f = 0.0
         if f > 1.0:
             f = 1.0
-        ph = omega[j] * t - k[j] * (x * cb[j] + y * sb[j])
-        c_, s_ = math.cos(ph), math.sin(ph)
+        if track[0] == 0.0:  # exact phase: the first step of a block and every ANCHOR steps
+            ph = omega[j] * t - k[j] * (x * cb[j] + y * sb[j])
+            c_, s_ = math.cos(ph), math.sin(ph)
+        else:  # last step's phasor turned by ω Δt (rc, rs) and by −k·Δr (docstring)
+            dl = -k[j] * ((x - track[1]) * cb[j] + (y - track[2]) * sb[j])
+            if abs(dl) < 1e-2:  # Taylor to the 7th order: 1e-2^8/8! < 3e-21
+                d2 = dl * dl
+                cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 / 720.0))
+                sd = dl * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)))
+            else:
+                cd, sd = math.cos(dl), math.sin(dl)
+            er = zc[j] * rc[j] - zs[j] * rs[j]
+            ei = zc[j] * rs[j] + zs[j] * rc[j]
+            c_ = er * cd - ei * sd
+            s_ = er * sd + ei * cd
+        zc[j], zs[j] = c_, s_
         cr = a_re[j] * c_ - a_im[j] * s_
         ci = a_re[j] * s_ + a_im[j] * c_
         for d in range(6):
@@ -233,6 +258,7 @@ def _wave_loads(t, x, y, psi, beta, omega, k, cb, sb, a_re, a_im, grid, F_re, F_
     if drift:
         for d in range(6):
             out2[d] = P_re[d] * Q_re[d] + P_im[d] * Q_im[d]
+    track[0], track[1], track[2] = 1.0, x, y
 
 
 # --------------------------------------------------------------------------- modal tank pieces
@@ -348,6 +374,10 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
     qt = np.empty(6)
     qc = np.empty(6)
     lfp = np.empty(6)
+    nw = wv_omega.size
+    wzc, wzs = np.empty(nw), np.empty(nw)  # the components' phasors (_wave_loads)
+    wrc, wrs = np.cos(wv_omega * dt), np.sin(wv_omega * dt)
+    wtrack = np.zeros(3)
     d = np.empty(12)
     half = 0.5 * dt
     for m in range(m0, m1):
@@ -366,10 +396,14 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
                 lfp[i] = 2.0 * lf_n[i] - lf_m[i]
             r = wv_ramp[m + 1]
             if r != 0.0:
+                if (m - m0) % ANCHOR == 0:
+                    wtrack[0] = 0.0
                 _wave_loads((m + 1) * dt, lfp[0], lfp[1], lfp[5], wv_beta, wv_omega, wv_k,
                             wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim, wv_D,
-                            wv_drift, wv_mirror, w1, w2)  # fmt: skip
+                            wv_drift, wv_mirror, w1, w2, wzc, wzs, wrc, wrs,
+                            wtrack)  # fmt: skip
             else:
+                wtrack[0] = 0.0
                 for i in range(6):
                     w1[i] = 0.0
                     w2[i] = 0.0
