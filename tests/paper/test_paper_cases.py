@@ -12,6 +12,7 @@ were wrong. The shortened runs are smoke tests: they keep the paper's cases from
 from __future__ import annotations
 
 import copy
+import json
 from pathlib import Path
 
 import h5py
@@ -47,9 +48,7 @@ def _ids(paths):
 
 
 def _case(data: dict, source: Path):
-    case = validate(Case, data, str(source))
-    case._source_path = source.resolve()
-    return case
+    return validate(Case, data, str(source)).attach_source(source)
 
 
 def _short(data: dict, duration: float, mesh: float | None = 2.0) -> dict:
@@ -93,8 +92,7 @@ def test_the_readme_lists_every_file():
 def test_every_paper_case_loads_and_validates(path):
     """Each case passes the schema and the run-time checks with no warning."""
     data, root, _ = read_yaml(path)
-    case = validate(Case, data, str(path), root)
-    case._source_path = path.resolve()
+    case = validate(Case, data, str(path), root).attach_source(path)
     assert check_case(case) == []
 
 
@@ -125,37 +123,59 @@ def test_the_hull_loads_and_its_database_matches():
 
 
 # --------------------------------------------------------------------------- shortened runs
+def _assert_finite_histories(f: h5py.File) -> None:
+    """Every float dataset of the vessel motions and of the tanks' groups is finite."""
+    for name in ("vessel/eta", "tanks"):
+        if name in f:
+            obj = f[name]
+            arrays = [obj[()]] if isinstance(obj, h5py.Dataset) else []
+            if isinstance(obj, h5py.Group):
+                obj.visititems(
+                    lambda _n, o, a=arrays: (
+                        a.append(o[()])
+                        if isinstance(o, h5py.Dataset) and o.dtype.kind == "f"
+                        else None
+                    )
+                )
+            assert all(np.isfinite(a).all() for a in arrays), name
+
+
 @pytest.mark.parametrize("path", CASES, ids=_ids(CASES))
 def test_every_paper_case_runs_shortened(path, tmp_path):
     """A few seconds of every case at a coarse mesh: it runs to the end and its histories are
     finite (a smoke test: the physics is checked by the claim tests below and elsewhere)."""
     data, _, _ = read_yaml(path)
-    f = _run(_short(data, 4.0, mesh=2.0), path, tmp_path, path.stem)
-    with f:
-        for name in ("vessel/eta", "tanks"):
-            if name in f:
-                obj = f[name]
-                arrays = [obj[()]] if isinstance(obj, h5py.Dataset) else []
-                if isinstance(obj, h5py.Group):
-                    obj.visititems(
-                        lambda _n, o, a=arrays: (
-                            a.append(o[()])
-                            if isinstance(o, h5py.Dataset) and o.dtype.kind == "f"
-                            else None
-                        )
-                    )
-                assert all(np.isfinite(a).all() for a in arrays), name
+    with _run(_short(data, 4.0, mesh=2.0), path, tmp_path, path.stem) as f:
+        _assert_finite_histories(f)
+
+
+def _carries(resolved, given) -> bool:
+    """The resolved value holds what was given (a mapping may gain its defaults)."""
+    if isinstance(given, dict):
+        return all(k in resolved and _carries(resolved[k], v) for k, v in given.items())
+    if isinstance(given, float):
+        return resolved == pytest.approx(given)
+    return resolved == given
 
 
 @pytest.mark.parametrize("path", SWEEPS, ids=_ids(SWEEPS))
 def test_the_last_point_of_every_sweep_runs_shortened(path, tmp_path):
-    """The sweep's last point (the base case is run above) for a few seconds at a coarse mesh."""
+    """The sweep's last point (the base case is run above) for a few seconds at a coarse mesh:
+    it runs to the end, its histories are finite and the file's resolved case carries the
+    swept values."""
     sf = load_sweep_file(path)
     data, _, _ = read_yaml(sf["case"])
     point = make_spec(sf["axes"], sf["mode"]).points()[-1]
     for a, v in zip(sf["axes"], point, strict=True):
         set_value(data, a.path, copy.deepcopy(v))
-    _run(_short(data, 4.0, mesh=2.0), sf["case"], tmp_path, path.stem).close()
+    with _run(_short(data, 4.0, mesh=2.0), sf["case"], tmp_path, path.stem) as f:
+        _assert_finite_histories(f)
+        resolved = json.loads(f.attrs["resolved_case"])["values"]
+        for a, v in zip(sf["axes"], point, strict=True):
+            got = resolved
+            for key in a.path:
+                got = got[key]
+            assert _carries(got, v), (a.path, got, v)
 
 
 # --------------------------------------------------------------------------- the claims
