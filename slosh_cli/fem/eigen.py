@@ -42,7 +42,7 @@ import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from slosh_cli.errors import SloshRunError
-from slosh_cli.fem.linalg import Factor, nested_dissection
+from slosh_cli.fem.linalg import Factor, nested_dissection, trailing_block
 
 #: Below this size the pencil is solved densely.
 DENSE_LIMIT = 300
@@ -168,7 +168,7 @@ def _condensed(K: sp.csr_matrix, M: sp.csr_matrix, s: np.ndarray, grid, want: in
     if not (np.array_equal(lu.perm_r, ident) and np.array_equal(lu.perm_c, ident)):
         raise np.linalg.LinAlgError("pivoting in the trailing-block factor")
     ni, ns = len(i), len(s)
-    S = _trailing(lu.L, ni, ns) @ _trailing(lu.U, ni, ns)  # K̃ + σ M_ss
+    S = trailing_block(lu.L, ni, ns) @ trailing_block(lu.U, ni, ns)  # K̃ + σ M_ss
     S = 0.5 * (S + S.T)
     lam, phi = sla.eigh(
         S - sigma * M_ss.toarray(),
@@ -184,18 +184,6 @@ def _condensed(K: sp.csr_matrix, M: sp.csr_matrix, s: np.ndarray, grid, want: in
     vec[perm] = lu.solve(rhs)
     vec[s] = phi
     return lam, vec
-
-
-def _trailing(T: sp.csc_matrix, n0: int, m: int) -> np.ndarray:
-    """The dense trailing m × m block T[n0:, n0:] of a triangular CSC factor."""
-    ptr = T.indptr
-    a, b = ptr[n0], ptr[n0 + m]
-    rows, data = T.indices[a:b], T.data[a:b]
-    cols = np.repeat(np.arange(m), np.diff(ptr[n0 : n0 + m + 1]))
-    keep = rows >= n0
-    out = np.zeros((m, m))
-    out[rows[keep] - n0, cols[keep]] = data[keep]
-    return out
 
 
 def _lanczos(K: sp.csr_matrix, M: sp.csr_matrix, k: int, n_mass: int, sigma: float, grid):

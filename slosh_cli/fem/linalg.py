@@ -49,6 +49,18 @@ def nested_dissection(grid: np.ndarray) -> np.ndarray:
     return np.concatenate(order)
 
 
+def trailing_block(T: sp.csc_matrix, n0: int, m: int) -> np.ndarray:
+    """The dense trailing m × m block T[n0:, n0:] of a triangular CSC factor."""
+    ptr = T.indptr
+    a, b = ptr[n0], ptr[n0 + m]
+    rows, data = T.indices[a:b], T.data[a:b]
+    cols = np.repeat(np.arange(m), np.diff(ptr[n0 : n0 + m + 1]))
+    keep = rows >= n0
+    out = np.zeros((m, m))
+    out[rows[keep] - n0, cols[keep]] = data[keep]
+    return out
+
+
 class Factor:
     """LU factors of an SPD sparse matrix with an optional structured-grid ordering.
 

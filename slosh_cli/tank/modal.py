@@ -69,7 +69,7 @@ import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from slosh_cli.fem.fe_model import FEModel
-from slosh_cli.fem.linalg import Factor, nested_dissection
+from slosh_cli.fem.linalg import Factor, nested_dissection, trailing_block
 
 #: σ = SIGMA_REL · mean(diag K_ss) / mean(diag M_ss): the shift of the trailing-block factor.
 SIGMA_REL = 1e-2
@@ -205,10 +205,10 @@ class _Trailing:
         self.lu = lu
         ni, ns = self.ni, self.ns
         L = lu.L  # CSC, unit lower: columns >= ni only have rows >= ni
-        Lss = _dense_block(L, ni, ns)
+        Lss = trailing_block(L, ni, ns)
         del L
         U = lu.U
-        Uss = _dense_block(U, ni, ns)
+        Uss = trailing_block(U, ni, ns)
         del U
         S = Lss @ Uss  # K̃ + σ M_ss (symmetric up to round-off)
         del Lss, Uss
@@ -259,18 +259,6 @@ class _Blocks:
     def interior(self, C_i: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray]:
         Z = self.factor.solve(C_i.T.toarray())
         return (self.K_is.T @ Z).T, Z.T @ self.B_i
-
-
-def _dense_block(T: sp.csc_matrix, n0: int, m: int) -> np.ndarray:
-    """The dense trailing m × m block T[n0:, n0:] of a triangular CSC factor."""
-    ptr = T.indptr
-    a, b = ptr[n0], ptr[n0 + m]
-    rows, data = T.indices[a:b], T.data[a:b]
-    cols = np.repeat(np.arange(m), np.diff(ptr[n0 : n0 + m + 1]))
-    keep = rows >= n0
-    out = np.zeros((m, m))
-    out[rows[keep] - n0, cols[keep]] = data[keep]
-    return out
 
 
 def build_modal(
