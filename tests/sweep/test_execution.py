@@ -95,6 +95,18 @@ def _wait(cond, timeout=120.0, what=""):
         time.sleep(0.05)
 
 
+def _start_sweep(case, axis: str, out: Path) -> subprocess.Popen:
+    """``slosh sweep`` on one worker as a separate process (to be signalled or killed)."""
+    cmd = [str(SLOSH), "sweep", str(case), "--set", axis, "-o", str(out), "-j", "1"]
+    return subprocess.Popen(
+        [*cmd, "--no-plots", "-q"],
+        env=ENV,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
 def _complete(folder: Path) -> list[Path]:
     return [p for p in (folder / CASES).glob("*.h5") if not p.name.endswith(".incomplete.h5")]
 
@@ -129,24 +141,7 @@ def test_resume_after_the_parent_is_killed(tmp_path):
     case = write_tank(tmp_path, duration=12.0)
     axis = "tanks.0.motion.period=1.2:2.2:0.2"
     out = tmp_path / "killed"
-    p = subprocess.Popen(
-        [
-            str(SLOSH),
-            "sweep",
-            str(case),
-            "--set",
-            axis,
-            "-o",
-            str(out),
-            "-j",
-            "1",
-            "--no-plots",
-            "-q",
-        ],
-        env=ENV,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-    )
+    p = _start_sweep(case, axis, out)
     _wait(
         lambda: len(_complete(out)) >= 2 if (out / CASES).exists() else False,
         what="two finished cases",
@@ -238,25 +233,7 @@ def test_sigint_stops_cleanly_and_keeps_the_finished_cases(tmp_path):
     case = write_tank(tmp_path, duration=12.0)
     axis = "tanks.0.motion.period=1.2:2.2:0.2"
     out = tmp_path / "int"
-    p = subprocess.Popen(
-        [
-            str(SLOSH),
-            "sweep",
-            str(case),
-            "--set",
-            axis,
-            "-o",
-            str(out),
-            "-j",
-            "1",
-            "--no-plots",
-            "-q",
-        ],
-        env=ENV,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    p = _start_sweep(case, axis, out)
     _wait(
         lambda: len(_complete(out)) >= 1 if (out / CASES).exists() else False,
         what="a finished case",
