@@ -162,6 +162,16 @@ def test_free_decay_memory_matches_exact_frequency_dependent_solution(db, dof, x
     assert np.max(np.abs(y[::4] - exact)) < 0.01 * x0
 
 
+def _random_inputs(rng, p):
+    """A random state (any heading), external load, current/wind (speed, direction) and ν_WF."""
+    x = rng.normal(size=p.n_states) * 0.3
+    x[5] = rng.uniform(-4, 4)
+    tau = rng.normal(size=6) * 1e5
+    env = (abs(rng.normal()), rng.uniform(-7, 7), 15 * abs(rng.normal()), rng.uniform(-7, 7))
+    wf = rng.normal(size=6) * 0.2
+    return x, tau, env, wf
+
+
 def _full_params(db, radiation):
     cur = dict(a_frontal=90.0, a_lateral=400.0, length=80.0, c_x=0.06, c_y=0.7, rho=1025.0)
     wnd = dict(a_frontal=330.0, a_lateral=720.0, length=80.0, s_l=3.0, h_l=6.0)
@@ -185,11 +195,7 @@ def test_consistency_rhs_is_linear_system_plus_nonlinear_input(db, radiation):
     g = nonlinear_function(p)
     rng = np.random.default_rng(0)
     for _ in range(50):
-        x = rng.normal(size=p.n_states) * 0.3
-        x[5] = rng.uniform(-4, 4)
-        tau = rng.normal(size=6) * 1e5
-        env = (abs(rng.normal()), rng.uniform(-7, 7), 15 * abs(rng.normal()), rng.uniform(-7, 7))
-        wf = rng.normal(size=6) * 0.2
+        x, tau, env, wf = _random_inputs(rng, p)
         ref = rhs(0.0, x, p, tau, env, wf)
         u = nonlinear_input(x, p, env, wf)
         assert np.allclose(A @ x + B @ (u + np.r_[np.zeros(6), tau]), ref, rtol=1e-12, atol=1e-9)
@@ -233,11 +239,7 @@ def test_consistency_one_rhs_gives_what_the_one_piece_rhs_gave(db, radiation):
     p = _full_params(db, radiation)
     rng = np.random.default_rng(3)
     for _ in range(50):
-        x = rng.normal(size=p.n_states) * 0.3
-        x[5] = rng.uniform(-4, 4)
-        tau = rng.normal(size=6) * 1e5
-        env = (abs(rng.normal()), rng.uniform(-7, 7), 15 * abs(rng.normal()), rng.uniform(-7, 7))
-        wf = rng.normal(size=6) * 0.2
+        x, tau, env, wf = _random_inputs(rng, p)
         want = _rhs_in_one_piece(x, p, tau, env, wf)
         got = rhs(0.0, x, p, tau, env, wf)
         np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
