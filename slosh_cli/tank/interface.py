@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from slosh_cli.tank.tank_model import TankModel
-from slosh_cli.vessel.kinematics import skew
+from slosh_cli.vessel.kinematics import rigid_body_mass_matrix, skew
 
 #: Body → tank axes (its own inverse): π about x.
 R_BODY_TANK = np.diag([1.0, -1.0, -1.0])
@@ -101,15 +101,7 @@ def frozen_mass(model: TankModel) -> np.ndarray:
     J = rho * (m2 - V * np.outer(cg_mesh, cg_mesh))  # central second moments [kg m²]
     I_t = np.trace(J) * np.eye(3) - J  # inertia tensor about the CG, tank axes
     I_b = R_BODY_TANK @ I_t @ R_BODY_TANK
-    m = model.mass
-    r_g = liquid_cg_body(model)
-    S = skew(r_g)
-    M = np.zeros((6, 6))
-    M[:3, :3] = m * np.eye(3)
-    M[:3, 3:] = -m * S
-    M[3:, :3] = m * S
-    M[3:, 3:] = I_b - m * S @ S
-    return M
+    return rigid_body_mass_matrix(model.mass, liquid_cg_body(model), I_b)
 
 
 def liquid_cg_body(model: TankModel) -> np.ndarray:

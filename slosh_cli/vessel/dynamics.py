@@ -35,7 +35,7 @@ import numpy as np
 
 from slosh_cli.environment.current import current_load, relative_velocity
 from slosh_cli.environment.wind import OFFSHORE_SUPPLY_VESSEL, relative_wind, wind_load
-from slosh_cli.vessel.kinematics import eta_dot
+from slosh_cli.vessel.kinematics import eta_dot, rigid_body_mass_matrix
 from slosh_cli.vessel.memory import MemoryModel, fit_memory
 
 MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
@@ -120,17 +120,7 @@ def natural_frequency(db, dof: int, M_RB=None, C=None, tol: float = 1e-10) -> fl
 def rigid_body_mass(mass: float, cog, gyration) -> np.ndarray:
     """M_RB about CO (Fossen 2011 eq. 3.44) for mass [kg], r_g [m] and radii of gyration about
     the COG [m] (principal axes along the body axes)."""
-    from slosh_cli.vessel.kinematics import skew
-
-    r = np.asarray(cog, float)
-    Ig = np.diag(mass * np.asarray(gyration, float) ** 2)
-    S = skew(r)
-    M = np.zeros((6, 6))
-    M[:3, :3] = mass * np.eye(3)
-    M[:3, 3:] = -mass * S
-    M[3:, :3] = mass * S
-    M[3:, 3:] = Ig - mass * S @ S
-    return M
+    return rigid_body_mass_matrix(mass, cog, np.diag(mass * np.asarray(gyration, float) ** 2))
 
 
 def params_from_database(

@@ -23,6 +23,19 @@ def skew(a) -> np.ndarray:
     )
 
 
+def rigid_body_mass_matrix(mass: float, r_g, I_g) -> np.ndarray:
+    """M_RB (6 × 6) about the origin of a body of ``mass`` [kg] with its centre of gravity at
+    ``r_g`` [m] and inertia tensor ``I_g`` (3 × 3) [kg m²] about it, in the same axes (Fossen 2011
+    eq. 3.44: [[m I, −m S(r_g)], [m S(r_g), I_g − m S(r_g)²]])."""
+    S = skew(np.asarray(r_g, dtype=float))
+    M = np.zeros((6, 6))
+    M[:3, :3] = mass * np.eye(3)
+    M[:3, 3:] = -mass * S
+    M[3:, :3] = mass * S
+    M[3:, 3:] = np.asarray(I_g, dtype=float) - mass * S @ S
+    return M
+
+
 def rotation_matrix(phi, theta, psi) -> np.ndarray:
     """R_b^n(Θ) = R_z(ψ) R_y(θ) R_x(φ) [-] (Fossen 2011 eq. 2.18): body vector → NED vector."""
     cf, sf = np.cos(phi), np.sin(phi)

@@ -18,6 +18,7 @@ from scipy.optimize import brentq
 from scipy.special import gamma
 
 from slosh_cli.vessel.hydro.schema import BoxHull, HemisphereHull, ShipHull
+from slosh_cli.vessel.kinematics import rigid_body_mass_matrix
 
 #: 6-DOF frame change BEM (z up, y port) <-> slosh body (z down, y starboard); its own inverse.
 S6 = np.diag([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])
@@ -401,15 +402,7 @@ def hydrostatic_stiffness(
 def rigid_body_mass(mass: float, cog: np.ndarray, radii: np.ndarray) -> np.ndarray:
     """Rigid-body mass matrix M_RB (6×6) about CO for a COG at ``cog`` (any right-handed frame)
     with principal radii of gyration about the COG (Fossen 2011 eq. 3.44)."""
-    r = np.asarray(cog, float)
-    Ig = mass * np.diag(np.asarray(radii, float) ** 2)
-    Sr = np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
-    M = np.zeros((6, 6))
-    M[:3, :3] = mass * np.eye(3)
-    M[:3, 3:] = -mass * Sr
-    M[3:, :3] = mass * Sr
-    M[3:, 3:] = Ig - mass * Sr @ Sr
-    return M
+    return rigid_body_mass_matrix(mass, cog, mass * np.diag(np.asarray(radii, float) ** 2))
 
 
 def to_body_frame(matrix: np.ndarray) -> np.ndarray:
