@@ -18,6 +18,21 @@ from slosh_cli.errors import SloshInputError
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
 
+def parse_headings(headings: str | None) -> list[float]:
+    """``--headings`` ("0,45,90") as finite floats [deg]; SloshInputError otherwise."""
+    if not headings:
+        return []
+    try:
+        out = [float(h) for h in headings.split(",") if h.strip()]
+    except ValueError:
+        raise SloshInputError(
+            f"--headings: {headings!r} is not a comma-separated list of degrees"
+        ) from None
+    if not all(math.isfinite(h) for h in out):
+        raise SloshInputError(f"--headings: {headings!r} must be finite numbers")
+    return out
+
+
 @app.command()
 def rao(
     case: Path = typer.Argument(..., help="case file (YAML) with a vessel (and tanks)"),
@@ -45,16 +60,7 @@ def rao(
     out = Path(output_dir) / f"{cfg.name}_rao.h5"
     if out.exists() and not overwrite:
         raise SloshInputError(f"{out} exists; pass --overwrite to replace it")
-    extra = []
-    if headings:
-        try:
-            extra = [float(h) for h in headings.split(",") if h.strip()]
-        except ValueError:
-            raise SloshInputError(
-                f"--headings: {headings!r} is not a comma-separated list of degrees"
-            ) from None
-        if not all(math.isfinite(h) for h in extra):
-            raise SloshInputError(f"--headings: {headings!r} must be finite numbers")
+    extra = parse_headings(headings)
     omega = None
     if omega_min is not None or omega_max is not None:
         for name, v in (("--omega-min", omega_min), ("--omega-max", omega_max)):

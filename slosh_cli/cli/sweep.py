@@ -132,18 +132,9 @@ def sweep(
         if n_seeds is None:
             n_seeds = sf["seeds"]
     axes += [sp.parse_set(s) for s in set_]
-    heads: list[float] = []
-    if headings:
-        import math
+    from slosh_cli.cli.rao import parse_headings
 
-        try:
-            heads = [float(h) for h in headings.split(",") if h.strip()]
-        except ValueError:
-            raise SloshInputError(
-                f"--headings: {headings!r} is not a comma-separated list of degrees"
-            ) from None
-        if not all(math.isfinite(h) for h in heads):
-            raise SloshInputError(f"--headings: {headings!r} must be finite numbers")
+    heads = parse_headings(headings)
     spec = sp.make_spec(axes, mode, n_seeds or 1)
     if scheduler is None and not dry_run:
         from slosh_cli.sweep.execution import prestart
