@@ -37,6 +37,15 @@ def _crossing_period(t, y):
     return 2 * np.mean(np.diff(tc))
 
 
+def _bare_fe(K, M) -> FEModel:
+    """An FE model of n DOFs with only K and M (no forcing, no wall loads), every DOF on the
+    free surface, ρ = g = c = 1."""
+    n = K.shape[0]
+    z = np.zeros
+    return FEModel(K, M, z((n, 6)), z((6, n)), np.arange(n), np.arange(n), z((n, 2)), np.ones(n),
+                   1.0, 1.0, 1.0)  # fmt: skip
+
+
 def test_free_decay_period_and_energy(rect):
     """From a first-mode surface at rest: period within 0.5 % of the modal one (FE and analytic
     g k tanh(k h)), and the undamped energy constant to 1e-6 over 100 periods."""
@@ -67,19 +76,7 @@ def test_energy_is_a_real_check_with_damping_it_falls():
     """The energy check can fail: Newmark with γ > 1/2 dissipates."""
     K = sp.csr_matrix(np.array([[2.0, -1.0], [-1.0, 2.0]]))
     M = sp.csr_matrix(np.eye(2))
-    fe = FEModel(
-        K,
-        M,
-        np.zeros((2, 6)),
-        np.zeros((6, 2)),
-        np.arange(2),
-        np.arange(2),
-        np.zeros((2, 2)),
-        np.ones(2),
-        1.0,
-        1.0,
-        1.0,
-    )
+    fe = _bare_fe(K, M)
     nm = Newmark(fe, 0.1, beta=0.3025, gamma=0.6)
     s = nm.start(None, np.array([1.0, 0.0]))
     e0 = rsp.sloshing_energy(fe, s.p, s.v)
@@ -92,19 +89,7 @@ def test_sdof_matches_the_exact_newmark_period():
     """One DOF, M = 1, K = ω²: the trapezoidal rule's known period 2π/ω̃ with
     ω̃ Δt = 2 arctan(ω Δt / 2) (Bathe 1996 §9.4)."""
     w, dt = 2.0, 0.3
-    fe = FEModel(
-        sp.csr_matrix([[w * w]]),
-        sp.csr_matrix([[1.0]]),
-        np.zeros((1, 6)),
-        np.zeros((6, 1)),
-        np.arange(1),
-        np.arange(1),
-        np.zeros((1, 2)),
-        np.ones(1),
-        1.0,
-        1.0,
-        1.0,
-    )
+    fe = _bare_fe(sp.csr_matrix([[w * w]]), sp.csr_matrix([[1.0]]))
     nm = Newmark(fe, dt)
     s = nm.start(None, np.array([1.0]))
     n = 400
