@@ -274,9 +274,10 @@ class Tank(Strict):
 
     modes: ModeSpec | None = field(
         None,
-        doc="reduced tank model (modal solver): the number of lowest sloshing modes kept, or "
-        "{omega_max: rad/s}; the dropped modes act through their static residual (exact at "
-        "zero frequency, the full model with every mode). Default: every mode",
+        doc="reduced tank model (modal solver): the number of lowest sloshing modes kept among "
+        "those a rigid motion forces, or {omega_max: rad/s}; the dropped modes act through their "
+        "static residual (exact at zero frequency, the full model with every mode). Default: "
+        "every forced mode (the unforced ones stay at rest and are always left out)",
     )
 
     @model_validator(mode="after")

@@ -218,6 +218,8 @@ def _prepare_modal(model, motion, dt, comps, post, q0, p_fs0s, pops, damping=0.0
     timings: dict = {}
     for key, (fe, ops) in groups.items():
         mm = build_modal_cached(fe, model.mesh.grid[fe.dofs], ops)
+        p0s = [p0 for c, p0 in zip(comps, p_fs0s, strict=True) if c.fe is fe]
+        mm = tank_modal.drop_unforced(mm, _size(fe), p0s)  # exact: no approximation
         merge_timings(timings, mm.timings)
         if modes is not None:
             count = modes if isinstance(modes, int) else None
@@ -242,6 +244,13 @@ def _prepare_modal(model, motion, dt, comps, post, q0, p_fs0s, pops, damping=0.0
         projections=projections,
         timings=timings,
     )
+
+
+def _size(fe) -> float:
+    """A length of the tank [m]: the extent of its free surface (the scale of the rotational
+    columns of Γ in :func:`slosh_cli.tank.modal.excited_modes`)."""
+    xy = np.asarray(fe.fs_xy, dtype=float)
+    return float(np.ptp(xy, axis=0).max()) if xy.size else 1.0
 
 
 def merge_timings(into: dict, more: dict) -> dict:
@@ -709,7 +718,9 @@ def write_tank_statics(w, r: TankRun) -> None:
     g.attrs["density_kg_m3"] = r.model.density
     g.attrs["load_point_m"] = np.asarray(r.load_point, dtype=float)
     g.attrs["solver"] = r.solver
-    g.attrs["modes"] = int(sum(st.model.n_modes for st in r.steppers)) if r.solver == "modal" else 0
+    modal = r.solver == "modal"
+    g.attrs["modes"] = int(sum(st.model.n_modes for st in r.steppers)) if modal else 0
+    g.attrs["modes_unforced"] = int(sum(st.model.unforced for st in r.steppers)) if modal else 0
 
 
 def run_case(

@@ -75,6 +75,11 @@ from slosh_cli.fem.linalg import Factor, nested_dissection, trailing_block
 SIGMA_REL = 1e-2
 #: A mode with λ < ZERO_TOL · max λ is the constant mode (round-off of 0).
 ZERO_TOL = 1e-10
+#: A mode whose largest modal force is below PRUNE_TOL times the largest of all is unforced
+#: (round-off of a zero set by symmetry: :func:`excited_modes`).
+PRUNE_TOL = 1e-10
+#: Eigenvalues within DEGENERATE_TOL · λ of each other form one cluster (:func:`concentrate`).
+DEGENERATE_TOL = 1e-12
 #: Columns per block of the reference (``blocks``) Schur complement.
 BLOCK = 64
 
@@ -108,7 +113,8 @@ class ModalModel:
     - ``gamma`` (n_m × 6): modal forces per rigid acceleration, f = Γ q;
     - ``m_ss`` (n_s × n_s) sparse free-surface mass [s² m] (initial conditions η₀ = Φᵀ M_ss p_s);
     - ``ops``: the :class:`Projection` of every output operator given to :func:`build_modal`;
-    - ``timings``: set-up times [s] by stage.
+    - ``timings``: set-up times [s] by stage;
+    - ``unforced``: the number of unforced modes left out (:func:`prune`).
     """
 
     n: int
@@ -123,6 +129,7 @@ class ModalModel:
     harmonic: int | None
     ops: dict = field(default_factory=dict)
     timings: dict = field(default_factory=dict)
+    unforced: int = 0
 
     @property
     def n_modes(self) -> int:
@@ -361,6 +368,99 @@ def select_modes(mm: ModalModel, count: int | None = None, omega_max: float | No
         keep &= mm.zero | (rank < int(count))
     keep |= mm.zero
     return idx[keep]
+
+
+def _scale(length: float) -> np.ndarray:
+    """L_j: 1 for the translational columns of Γ, the tank's size [m] for the rotational ones
+    (their Γ carries one more m), so that the six columns compare."""
+    return np.array([1.0, 1.0, 1.0, length, length, length])
+
+
+def concentrate(mm: ModalModel, length: float, rtol: float = DEGENERATE_TOL) -> ModalModel:
+    """The same model with each cluster of equal eigenvalues (|Δλ| ≤ ``rtol`` λ: the double modes
+    of a square tank, or of a rectangle whose sides are commensurate) rotated so that its modal
+    forces lie on as few modes as possible: with Γ_c = U S Vᵀ (SVD of the cluster's rows of Γ,
+    columns scaled by :func:`_scale`), Φ_c → Φ_c U, Γ_c → Uᵀ Γ_c and every projection C_η,c →
+    C_η,c U. Within a cluster every combination is a mode (to ``rtol`` of λ, the spread the
+    eigensolver left), so the model is the same; the rows past the rank of Γ_c are unforced."""
+    lam = mm.omega2
+    big = max(float(np.abs(lam).max(initial=0.0)), 1e-300)
+    split = np.nonzero(np.diff(lam) > rtol * np.maximum(np.abs(lam[1:]), 1e-12 * big))[0] + 1
+    groups = [
+        g for g in np.split(np.arange(mm.n_modes), split) if g.size > 1 and not mm.zero[g].any()
+    ]
+    if not groups:
+        return mm
+    scale = _scale(length)
+    phi, gamma, omega2 = mm.phi.copy(), mm.gamma.copy(), lam.copy()
+    etas = {k: P.eta.copy() for k, P in mm.ops.items()}
+    for g in groups:
+        U = np.linalg.svd(gamma[g] * scale[None, :], full_matrices=True)[0]
+        phi[:, g] = phi[:, g] @ U
+        gamma[g] = U.T @ gamma[g]
+        omega2[g] = (U * U).T @ lam[g]  # the Rayleigh quotients (λ to rtol)
+        for e in etas.values():
+            e[:, g] = e[:, g] @ U
+    ops = {k: Projection(etas[k], P.q) for k, P in mm.ops.items()}
+    return dataclasses.replace(mm, omega2=omega2, phi=phi, gamma=gamma, ops=ops)
+
+
+def excited_modes(mm: ModalModel, length: float, eta0=(), tol: float = PRUNE_TOL) -> np.ndarray:
+    """Indices of the modes that the tank's motion can set moving: the zero (constant) mode, every
+    mode a rigid acceleration forces and every mode with a nonzero initial amplitude.
+
+    The others are the modes that the symmetry of the tank (and of its mesh) leaves unforced. A
+    rigid acceleration forces the free surface with a field linear in x, y (and uniform in the
+    direction of a translation): heave forces no sloshing, surge and pitch only the modes odd in
+    x and uniform in y, sway and roll those odd in y and uniform in x, yaw those odd in both
+    (Faltinsen & Timokha 2009, *Sloshing*, §5.4); of a tank of revolution, the harmonic m = 1
+    only. The other modes' forces Γ_k q are round-off, so such a mode that starts at rest stays at
+    rest, contributes nothing to any output and takes nothing from the ship: leaving them out
+    (:func:`drop_unforced`) changes no result beyond round-off — it is not an approximation.
+
+    Mode k is unforced when max_j |Γ_kj| L_j ≤ ``tol`` · max_{k,j} |Γ_kj| L_j (L_j:
+    :func:`_scale` with the tank's size ``length`` [m]) and its column of every wall-load
+    projection ("load") is as small; ``eta0``: the initial amplitudes (n_modes,) of each
+    component that shares the model."""
+    scale = _scale(length)
+    force = np.abs(mm.gamma * scale[None, :]).max(axis=1)
+    keep = mm.zero | (force > tol * max(float(force.max(initial=0.0)), 1e-300))
+    for key, P in mm.ops.items():
+        if key == "load" or (isinstance(key, tuple) and key[0] == "load"):
+            load = np.abs(P.eta / scale[:, None]).max(axis=0)
+            keep |= load > tol * max(float(load.max(initial=0.0)), 1e-300)
+    for e in eta0:
+        e = np.abs(np.asarray(e, dtype=float))
+        keep |= e > tol * max(float(e.max(initial=0.0)), 1e-300)
+    return np.nonzero(keep)[0]
+
+
+def prune(mm: ModalModel, keep) -> ModalModel:
+    """The model on the modes ``keep`` (:func:`excited_modes`) with NO residual: the modes left out
+    are at rest for ever (their force is zero), so their share of every output is zero."""
+    keep = np.unique(np.asarray(keep, dtype=np.int64))
+    if keep.size == mm.n_modes:
+        return mm
+    ops = {k: Projection(np.ascontiguousarray(P.eta[:, keep]), P.q) for k, P in mm.ops.items()}
+    return dataclasses.replace(
+        mm,
+        omega2=mm.omega2[keep],
+        phi=np.ascontiguousarray(mm.phi[:, keep]),
+        gamma=mm.gamma[keep],
+        zero=mm.zero[keep],
+        ops=ops,
+        unforced=mm.unforced + mm.n_modes - keep.size,
+    )
+
+
+def drop_unforced(mm: ModalModel, length: float, p_fs0s=()) -> ModalModel:
+    """The model without the modes no rigid motion forces and no initial free surface ``p_fs0s``
+    (free-surface pressures [Pa], ``fs`` order, of the components sharing the model) sets
+    moving: :func:`concentrate`, :func:`excited_modes`, :func:`prune`. ``length`` [m]: the
+    tank's size."""
+    mm = concentrate(mm, length)
+    eta0 = [mm.amplitudes(p) for p in p_fs0s if p is not None]
+    return prune(mm, excited_modes(mm, length, eta0))
 
 
 def truncate(mm: ModalModel, keep) -> ModalModel:

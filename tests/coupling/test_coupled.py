@@ -405,3 +405,44 @@ def test_dry_ship_mass_balance_is_reported_and_warned(tmp_path):
             )
             warned = any("differ by" in str(w) for w in f.attrs.get("warnings", []))
         assert warned == (balance > 0.01)
+
+
+def test_consistency_the_unforced_modes_left_out_change_no_result(monkeypatch):
+    """Consistency: the coupled baseline (supply80 with the 50 × 12 × 8 m tank half full, its
+    default mesh, the baseline sea) run without the modes no rigid motion forces
+    (:func:`slosh_cli.tank.modal.drop_unforced`) and with every mode gives the same ship motions,
+    wall loads, probes and fields to 1e-9 of each quantity's range. The modes kept are the
+    number linear theory gives on the tank's 85 × 21 free-surface grid: the constant one, the
+    ⌊85/2⌋ surge/pitch modes (odd in x, uniform in y), the ⌊21/2⌋ sway/roll modes and the
+    ⌊85/2⌋ ⌊21/2⌋ yaw modes (odd in both): 473 of 1785 (Faltinsen & Timokha 2009, §5.4)."""
+    from pathlib import Path
+
+    from slosh_cli.config import load_case
+    from slosh_cli.tank import modal
+
+    path = Path(__file__).parents[2] / "cases" / "supply80_coupled_tank.yaml"
+
+    def run():
+        case = load_case(path)
+        case.simulation.duration = 60.0
+        return simulate_coupled(case)
+
+    pruned = run()
+    mm = pruned["setup"].runs[0].steppers[0].model
+    xy = np.round(np.asarray(pruned["setup"].runs[0].comps[0].fe.fs_xy), 9)
+    nx, ny = len(np.unique(xy[:, 0])), len(np.unique(xy[:, 1]))
+    assert (nx, ny) == (85, 21)
+    assert mm.n_modes == 1 + nx // 2 + ny // 2 + (nx // 2) * (ny // 2) == 473
+    assert mm.unforced == nx * ny - 473
+    monkeypatch.setattr(modal, "drop_unforced", lambda mm, *a, **k: mm)
+    full = run()
+    assert full["setup"].runs[0].steppers[0].model.n_modes == nx * ny
+    pairs = [(pruned[k], full[k]) for k in ("eta", "nu", "nu_dot", "tau_tanks")]
+    a, b = pruned["tanks"]["cargo"], full["tanks"]["cargo"]
+    pairs += [(a[k], b[k]) for k in ("wall_loads", "probe_elevation", "free_surface_elevation",
+                                     "wall_pressure", "wall_probe_pressure")]  # fmt: skip
+    for x, y in pairs:
+        x, y = np.asarray(x), np.asarray(y)
+        assert x.shape == y.shape
+        scale = np.ptp(y.reshape(len(y), -1), axis=0).max()
+        assert scale > 0 and np.abs(x - y).max() <= 1e-9 * scale

@@ -145,3 +145,101 @@ def test_cylinder_m1_frequencies_vs_bessel():
     assert not mm.zero.any()
     _, _, wn, _ = cyl_modes(R, h, 2)
     assert mm.omega2[:2] == pytest.approx(wn**2, rel=0.01)
+
+
+@pytest.fixture(scope="module")
+def box():
+    """A rectangular tank on its structured grid: 11 × 7 free-surface nodes."""
+    return tank(dict(type="rectangular", length=1.0, width=0.6, height=0.8), 0.5, 0.1)
+
+
+def _parity(fe, phi):
+    """±1 per mode and axis: the sign of φ·(φ mirrored about x = 0, y = 0) on the free surface."""
+    xy = np.asarray(fe.fs_xy)
+    out = []
+    for ax in (0, 1):
+        m = xy.copy()
+        m[:, ax] *= -1
+        j = np.argmin(((xy[:, None, :] - m[None, :, :]) ** 2).sum(axis=2), axis=0)
+        out.append(np.sign(np.einsum("ik,ik->k", phi, phi[j])))
+    return np.array(out)
+
+
+def test_unforced_modes_are_the_ones_linear_theory_leaves_at_rest(box):
+    """A rigid motion forces the free surface of a rectangular tank with fields odd in x or y: heave
+    none, surge/pitch odd in x, sway/roll odd in y, yaw odd in both (Faltinsen & Timokha 2009,
+    *Sloshing*, §5.4). So every mode even in both x and y is left out, every mode kept is odd in
+    x or y (the constant one apart), and the lowest of each class — surge (odd, even), sway
+    (even, odd), yaw (odd, odd) — is kept. (The 11 × 7 grid has a double mode, one surge and one
+    sway mode at one frequency that the eigensolver mixes: :func:`concentrate` separates them.)"""
+    fe = box.fe[None]
+    post = rsp.postprocessor(box)
+    mm = md.concentrate(md.build_modal(fe, box.mesh.grid[fe.dofs], {"load": post.load_ops[0]}), 1.0)
+    assert mm.n_modes == 77
+    par = _parity(fe, mm.phi)
+    assert np.all(np.abs(par) == 1)
+    even = (par[0] > 0) & (par[1] > 0)
+    keep = md.excited_modes(mm, 1.0)
+    assert not np.any(even[keep] & ~mm.zero[keep])
+    for cls in ((-1, 1), (1, -1), (-1, -1)):
+        first = np.nonzero((par[0] == cls[0]) & (par[1] == cls[1]))[0][0]
+        assert first in keep
+    drop = np.setdiff1d(np.arange(mm.n_modes), keep)
+    assert np.abs(mm.gamma[drop]).max() < 1e-12 * np.abs(mm.gamma).max()
+    assert np.abs(mm.ops["load"].eta[:, drop]).max() < 1e-12 * np.abs(mm.ops["load"].eta).max()
+    reduced = md.prune(mm, keep)
+    assert reduced.n_modes == len(keep) and reduced.unforced == len(drop)
+    assert np.array_equal(reduced.ops["load"].eta, mm.ops["load"].eta[:, keep])
+    assert md.drop_unforced(mm, 1.0).n_modes == len(keep)
+    # an initial amplitude in a mode left out keeps it
+    eta0 = np.zeros(mm.n_modes)
+    eta0[drop[3]] = 1.0
+    assert set(md.excited_modes(mm, 1.0, [eta0])) == set(keep) | {drop[3]}
+    p0 = mm.phi[:, drop[3]] * 100.0  # free-surface pressure of that mode [Pa]
+    assert md.drop_unforced(mm, 1.0, [p0]).n_modes == reduced.n_modes + 1
+
+
+def test_double_modes_of_a_square_tank_are_rotated_onto_their_force():
+    """Square tank: the modes (m, n) and (n, m) share a frequency. For m, n odd yaw forces one
+    combination only (the one symmetric under x ↔ y; the other is odd under the swap, as yaw's
+    forcing field xy is not): :func:`concentrate` rotates each pair so that one of the two is
+    unforced. The rotated model is the same model: frequencies to 1e-12, and the static response to
+    each rigid acceleration (Σ_k φ_k Γ_k q / λ_k) to 1e-10."""
+    sq = tank(dict(type="rectangular", length=1.0, width=1.0, height=0.8), 0.5, 0.1)
+    fe = sq.fe[None]
+    mm = md.build_modal(fe, sq.mesh.grid[fe.dofs])
+    cm = md.concentrate(mm, 1.0)
+    assert cm.omega2 == pytest.approx(mm.omega2, rel=1e-12, abs=1e-12)
+    assert len(md.excited_modes(cm, 1.0)) < len(md.excited_modes(mm, 1.0))
+
+    def static(model):
+        return np.array([model.phi @ model.static_amplitudes(q) for q in np.eye(6)])
+
+    ref = static(mm)
+    assert np.max(np.abs(static(cm) - ref)) < 1e-10 * np.abs(ref).max()
+
+
+def test_unforced_modes_stay_at_rest_in_the_direct_solution(box):
+    """Independent of the modal model's Γ: the direct sparse Newmark solution (every pressure DOF)
+    under a prescribed motion in all six DOFs at once, projected on the modes left out, stays at
+    round-off of the response in the modes kept."""
+    from slosh_cli.coupling.kernels.direct_newmark import Newmark
+
+    fe = box.fe[None]
+    mm = md.build_modal(fe, box.mesh.grid[fe.dofs])
+    keep = md.excited_modes(mm, 1.0)
+    drop = np.setdiff1d(np.arange(mm.n_modes), keep)
+    dt, n = 0.01, 400
+    t = dt * np.arange(n + 1)
+    amp = np.array([0.3, -0.2, 0.5, 0.4, -0.3, 0.6])  # m/s², rad/s²
+    w = np.array([2.1, 3.3, 4.0, 2.7, 5.1, 3.9])  # rad/s
+    q = amp[None, :] * np.sin(w[None, :] * t[:, None])
+    nm = Newmark(fe, dt, box.mesh.grid[fe.dofs])
+    s = nm.start(fe.B @ q[0], None)
+    amps = []
+    for k in range(1, n + 1):
+        s = nm.step(s, fe.B @ q[k])
+        amps.append(mm.amplitudes(s.p[fe.fs]))
+    amps = np.abs(np.array(amps))
+    assert amps[:, keep].max() > 0
+    assert amps[:, drop].max() < 1e-9 * amps[:, keep].max()
