@@ -190,28 +190,56 @@ def nonlinear_function(p):
 ANCHOR = 64
 
 
-@njit(cache=True, error_model="numpy")
-def _wave_loads(t, x, y, psi, beta, omega, k, cb, sb, a_re, a_im, grid, F_re, F_im, D, drift,
-                mirror, out1, out2, zc, zs, rc, rs, track):  # fmt: skip
+@njit(cache=True, fastmath=True, error_model="numpy")
+def _wave_loads(t, x, y, psi, gbeta, goff, omega, k, cb, sb, a_re, a_im, grid, F_re, F_im, D,
+                drift, mirror, out1, out2, zc, zs, rc, rs, track, cr, ci):  # fmt: skip
     """Per-step first-order and Newman drift loads (6,) each at the pose (x, y, ψ) and time t
     (:meth:`slosh_cli.vessel.wave_loads.WaveLoadTable.at`, the reference), into out1, out2.
+
+    The components come grouped by direction (:func:`wave_inputs`): group g has the heading
+    ``gbeta[g]`` and the components ``goff[g]`` … ``goff[g + 1]`` − 1, so the relative heading and
+    its interpolation weights are found once per direction; the tables are (heading, DOF,
+    component), so the sums over a group's components run over contiguous memory (SIMD).
 
     The phasors e^{i(ω_j t − k_j·r)} of the components are kept in (zc, zs) from one step to the
     next: with ``track[0]`` = 0 they are evaluated (cos, sin), else last step's are turned by
     e^{iω_j Δt} (rc, rs) and e^{−ik_j·Δr} (Δr from the pose ``track[1:3]`` of the last call) — one
     complex product each instead of a cosine and a sine, as exact (the rounding of a product,
     2e-16, against that of cos(ω t) at ω t ~ 10⁴ rad, 1e-12); the caller re-evaluates every
-    :data:`ANCHOR` steps and at the start of each call."""
+    :data:`ANCHOR` steps and at the start of each call. (cr, ci): work arrays, the complex
+    amplitudes a_j e^{i(ω_j t − k_j·r)}."""
     ng = grid.size
+    exact = track[0] == 0.0  # exact phase: the first step of a block and every ANCHOR steps
+    dx, dy = x - track[1], y - track[2]
+    for j in range(omega.size):
+        if exact:
+            ph = omega[j] * t - k[j] * (x * cb[j] + y * sb[j])
+            c_, s_ = math.cos(ph), math.sin(ph)
+        else:  # last step's phasor turned by ω Δt (rc, rs) and by −k·Δr (docstring)
+            dl = -k[j] * (dx * cb[j] + dy * sb[j])
+            if abs(dl) < 1e-2:  # Taylor to the 7th order: 1e-2^8/8! < 3e-21
+                d2 = dl * dl
+                cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 / 720.0))
+                sd = dl * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)))
+            else:
+                cd, sd = math.cos(dl), math.sin(dl)
+            er = zc[j] * rc[j] - zs[j] * rs[j]
+            ei = zc[j] * rs[j] + zs[j] * rc[j]
+            c_ = er * cd - ei * sd
+            s_ = er * sd + ei * cd
+        zc[j], zs[j] = c_, s_
+        cr[j] = a_re[j] * c_ - a_im[j] * s_
+        ci[j] = a_re[j] * s_ + a_im[j] * c_
+    track[0], track[1], track[2] = 1.0, x, y
     P_re = np.zeros(6)
     P_im = np.zeros(6)
     Q_re = np.zeros(6)
     Q_im = np.zeros(6)
-    for i in range(6):
-        out1[i] = 0.0
-        out2[i] = 0.0
-    for j in range(beta.size):
-        b = math.pi - ((math.pi - (beta[j] - psi)) % (2.0 * math.pi))
+    for d in range(6):
+        out1[d] = 0.0
+        out2[d] = 0.0
+    for g in range(gbeta.size):
+        b = math.pi - ((math.pi - (gbeta[g] - psi)) % (2.0 * math.pi))
         neg = b < 0.0
         ab = abs(b)
         i0 = np.searchsorted(grid, ab) - 1
@@ -224,41 +252,54 @@ def _wave_loads(t, x, y, psi, beta, omega, k, cb, sb, a_re, a_im, grid, F_re, F_
             f = 0.0
         if f > 1.0:
             f = 1.0
-        if track[0] == 0.0:  # exact phase: the first step of a block and every ANCHOR steps
-            ph = omega[j] * t - k[j] * (x * cb[j] + y * sb[j])
-            c_, s_ = math.cos(ph), math.sin(ph)
-        else:  # last step's phasor turned by ω Δt (rc, rs) and by −k·Δr (docstring)
-            dl = -k[j] * ((x - track[1]) * cb[j] + (y - track[2]) * sb[j])
-            if abs(dl) < 1e-2:  # Taylor to the 7th order: 1e-2^8/8! < 3e-21
-                d2 = dl * dl
-                cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 / 720.0))
-                sd = dl * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)))
-            else:
-                cd, sd = math.cos(dl), math.sin(dl)
-            er = zc[j] * rc[j] - zs[j] * rs[j]
-            ei = zc[j] * rs[j] + zs[j] * rc[j]
-            c_ = er * cd - ei * sd
-            s_ = er * sd + ei * cd
-        zc[j], zs[j] = c_, s_
-        cr = a_re[j] * c_ - a_im[j] * s_
-        ci = a_re[j] * s_ + a_im[j] * c_
+        f0 = 1.0 - f
+        o, e = goff[g], goff[g + 1]
         for d in range(6):
-            m = mirror[d] if neg else 1.0
-            fr = (F_re[i0, j, d] * (1.0 - f) + F_re[i0 + 1, j, d] * f) * m
-            fi = (F_im[i0, j, d] * (1.0 - f) + F_im[i0 + 1, j, d] * f) * m
-            out1[d] += cr * fr - ci * fi
+            m = mirror[d] if neg else 1.0  # the loads of the mirrored heading (±1)
+            Ar, Br = F_re[i0, d, o:e], F_re[i0 + 1, d, o:e]
+            Ai, Bi = F_im[i0, d, o:e], F_im[i0 + 1, d, o:e]
+            c0, c1 = cr[o:e], ci[o:e]
+            s1 = 0.0
+            for jj in range(e - o):
+                s1 += c0[jj] * (Ar[jj] * f0 + Br[jj] * f) - c1[jj] * (Ai[jj] * f0 + Bi[jj] * f)
+            out1[d] += m * s1
             if drift:
-                dj = (D[i0, j, d] * (1.0 - f) + D[i0 + 1, j, d] * f) * m
-                sq = math.sqrt(abs(dj))
-                sg = sq if dj > 0.0 else (-sq if dj < 0.0 else 0.0)
-                P_re[d] += cr * sq
-                P_im[d] += ci * sq
-                Q_re[d] += cr * sg
-                Q_im[d] += ci * sg
-    if drift:
+                Ad, Bd = D[i0, d, o:e], D[i0 + 1, d, o:e]
+                pr = pi = qr = qi = 0.0
+                for jj in range(e - o):
+                    dj = Ad[jj] * f0 + Bd[jj] * f
+                    sq = math.sqrt(abs(dj))
+                    sg = math.copysign(sq, dj)
+                    pr += c0[jj] * sq
+                    pi += c1[jj] * sq
+                    qr += c0[jj] * sg
+                    qi += c1[jj] * sg
+                P_re[d] += pr
+                P_im[d] += pi
+                Q_re[d] += m * qr
+                Q_im[d] += m * qi
+    if drift:  # Newman: the product of the two sums over every component
         for d in range(6):
             out2[d] = P_re[d] * Q_re[d] + P_im[d] * Q_im[d]
-    track[0], track[1], track[2] = 1.0, x, y
+
+
+def wave_inputs(waves):
+    """The wave table's arrays in the order of :func:`_wave_loads`: components sorted (stably) by
+    direction, the group headings and offsets, the tables as (heading, DOF, component)."""
+    order = np.argsort(waves.beta, kind="stable")
+    beta = waves.beta[order]
+    starts = np.concatenate(([0], np.nonzero(np.diff(beta))[0] + 1))
+    goff = np.append(starts, beta.size).astype(np.int64)
+
+    def table(T):
+        return np.ascontiguousarray(np.transpose(T[:, order, :], (0, 2, 1)))
+
+    return (np.ascontiguousarray(beta[starts]), goff, np.ascontiguousarray(waves.omega[order]),
+            np.ascontiguousarray(waves.k[order]), np.ascontiguousarray(waves.cb[order]),
+            np.ascontiguousarray(waves.sb[order]), np.ascontiguousarray(waves.a.real[order]),
+            np.ascontiguousarray(waves.a.imag[order]), np.ascontiguousarray(waves.grid),
+            table(waves.F.real), table(waves.F.imag),
+            table(np.asarray(waves.D, dtype=float)))  # fmt: skip
 
 
 # --------------------------------------------------------------------------- modal tank pieces
@@ -340,8 +381,8 @@ def _rowdot(w, x):
 @njit(cache=True, fastmath=True, error_model="numpy", nogil=True)
 def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb, Kc, Lc, Lu,
            x, u_n, tT, g_n, g_m, lf_n, lf_m, tw, prm, tau, tau_wf, env, rtol, max_iter,
-           wv_on, wv_beta, wv_omega, wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim,
-           wv_D, wv_drift, wv_mirror, wv_ramp,
+           wv_on, wv_beta, wv_goff, wv_omega, wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre,
+           wv_Fim, wv_D, wv_drift, wv_mirror, wv_ramp,
            comp_off, comp_nm, comp_tank, comp_S, lam, two_zw, Dd, W0t, W1t, Gq, Sa, Sx,
            Tb, MqA, MqX, PRe, PRq, eta, v, a, qc_last, bb, c1, field_every,
            row0, X, XD, XW, TT, TWV, IT, TL, PR, frows, FE, FQ, nfield, stats):  # fmt: skip
@@ -351,7 +392,9 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
     tank-axes wall loads TL and probe values PR; every ``field_every``-th output row also the
     modal states (FE, FQ; their global rows in ``frows``, ``nfield[0]`` of them).
     ``stats``: [iterations, max, unconverged, step at which the state stopped being finite (0:
-    never; the loop then returns at once)]."""
+    never; the loop then returns at once, and so does every later call)]."""
+    if stats[3] != 0:  # an earlier call left the numbers: nothing to march from
+        return
     n = Phi.shape[0]
     damped = np.any(two_zw != 0.0)
     ncomp = comp_off.size
@@ -376,6 +419,7 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
     lfp = np.empty(6)
     nw = wv_omega.size
     wzc, wzs = np.empty(nw), np.empty(nw)  # the components' phasors (_wave_loads)
+    wcr, wci = np.empty(nw), np.empty(nw)
     wrc, wrs = np.cos(wv_omega * dt), np.sin(wv_omega * dt)
     wtrack = np.zeros(3)
     d = np.empty(12)
@@ -398,10 +442,10 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
             if r != 0.0:
                 if (m - m0) % ANCHOR == 0:
                     wtrack[0] = 0.0
-                _wave_loads((m + 1) * dt, lfp[0], lfp[1], lfp[5], wv_beta, wv_omega, wv_k,
-                            wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim, wv_D,
-                            wv_drift, wv_mirror, w1, w2, wzc, wzs, wrc, wrs,
-                            wtrack)  # fmt: skip
+                _wave_loads((m + 1) * dt, lfp[0], lfp[1], lfp[5], wv_beta, wv_goff, wv_omega,
+                            wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim, wv_D,
+                            wv_drift, wv_mirror, w1, w2, wzc, wzs, wrc, wrs, wtrack, wcr,
+                            wci)  # fmt: skip
             else:
                 wtrack[0] = 0.0
                 for i in range(6):

@@ -54,6 +54,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import deque
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -61,6 +62,8 @@ from dataclasses import dataclass
 import numpy as np
 
 METHODS = ("exponential", "trapezoidal")
+#: calls of the compiled loop queued ahead of the outputs (:meth:`Kernel._march_compiled`)
+AHEAD = 8
 
 
 @dataclass(frozen=True)
@@ -302,51 +305,57 @@ class Kernel:
                 progress(m_done / n_steps)
             cpu["outputs"] += time.thread_time() - t0
 
-        # The compiled loop releases the GIL: call k + 1 marches on one core while the outputs
-        # of call k (tank projections, HDF5) are made on the other. The two touch different
-        # rows; the states are the march's alone.
-        pending = None
+        # The compiled loop releases the GIL: calls k + 1 … k + AHEAD march on one core (in order:
+        # one worker) while the outputs of call k (tank projections, HDF5) are made on the other,
+        # so that an output block longer than one call does not stop the march. The calls touch
+        # different rows; the states are the march's alone.
+        inflight: deque = deque()
         with ThreadPoolExecutor(max_workers=1, thread_name_prefix="slosh-march") as pool:
-            while m < n_steps:
-                r_end = min(n_out - 1, cur + rows)
-                m_end = n_steps if r_end == n_out - 1 else r_end * output_every
-                rb0, rb1 = cur + 1, r_end + 1
-                nrow = rb1 - rb0
-                TLb = np.zeros((nrow, ntank, 6))
-                PRb = np.zeros((nrow, npr))
-                nfb = nrow // fe + 2
-                frows = np.zeros(nfb, np.int64)
-                FE = np.zeros((nfb, Mtot))
-                FQ = np.zeros((nfb, C, 6))
-                nfield = np.zeros(1, np.int64)
-                job = pool.submit(
-                    march_call, m, m_end, dt, output_every, ncol, ls.Phi, ls.P, ls.Q, ls.A[:12],
-                    ls.B[:12], self.Xg, self.Tg, fb, Kc, Lc, Lu, st["x"], st["u_n"], st["tT"],
-                    st["g_n"], st["g_m"], st["lf_n"], st["lf_m"], st["tw"], prm, *tabs,
-                    self.rtol, self.max_iter, *wv,
-                    pk["comp_off"], pk["comp_nm"], pk["comp_tank"], pk["comp_S"], pk["lam"],
-                    pk["two_zw"], pk["Dd"], pk["W0t"], pk["W1t"], pk["Gq"], pk["Sa"], pk["Sx"],
-                    pk["Tb"], pk["MqA"], pk["MqX"], pk["PRe"], pk["PRq"],
-                    pk["eta"], pk["v"], pk["a"], pk["qc_last"], BETA * dt * dt,
-                    (0.5 - BETA) * dt * dt, fe, rb0, X[rb0:rb1], XD[rb0:rb1], XW[rb0:rb1],
-                    TT[rb0:rb1], TWV[rb0:rb1], IT[rb0:rb1], TLb, PRb, frows, FE, FQ, nfield,
-                    stats)  # fmt: skip
-                try:
-                    if pending is not None:
-                        emit(pending)
-                        pending = None
-                finally:
-                    job.result()  # the march is never left running behind an exception
-                if stats[3]:  # diverged: the rows after the last finite one are not numbers
-                    bad = int(stats[3]) // output_every + (1 if int(stats[3]) % output_every else 0)
-                    for arr in (X, XD, XW, TT, TWV):
-                        arr[bad + 1 :] = np.nan
-                    m_end, r_end = n_steps, n_out - 1
-                    rb1 = n_out
-                m, cur = m_end, r_end
-                pending = (m, rb0, rb1, (TLb, PRb, frows, FE, FQ, nfield))
-            if pending is not None:
-                emit(pending)
+            try:
+                while m < n_steps or inflight:
+                    while m < n_steps and len(inflight) < AHEAD:
+                        r_end = min(n_out - 1, cur + rows)
+                        m_end = n_steps if r_end == n_out - 1 else r_end * output_every
+                        rb0, rb1 = cur + 1, r_end + 1
+                        nrow = rb1 - rb0
+                        TLb = np.zeros((nrow, ntank, 6))
+                        PRb = np.zeros((nrow, npr))
+                        nfb = nrow // fe + 2
+                        frows = np.zeros(nfb, np.int64)
+                        FE = np.zeros((nfb, Mtot))
+                        FQ = np.zeros((nfb, C, 6))
+                        nfield = np.zeros(1, np.int64)
+                        job = pool.submit(
+                            march_call, m, m_end, dt, output_every, ncol, ls.Phi, ls.P, ls.Q,
+                            ls.A[:12], ls.B[:12], self.Xg, self.Tg, fb, Kc, Lc, Lu, st["x"],
+                            st["u_n"], st["tT"], st["g_n"], st["g_m"], st["lf_n"], st["lf_m"],
+                            st["tw"], prm, *tabs, self.rtol, self.max_iter, *wv,
+                            pk["comp_off"], pk["comp_nm"], pk["comp_tank"], pk["comp_S"],
+                            pk["lam"], pk["two_zw"], pk["Dd"], pk["W0t"], pk["W1t"], pk["Gq"],
+                            pk["Sa"], pk["Sx"], pk["Tb"], pk["MqA"], pk["MqX"], pk["PRe"],
+                            pk["PRq"], pk["eta"], pk["v"], pk["a"], pk["qc_last"], BETA * dt * dt,
+                            (0.5 - BETA) * dt * dt, fe, rb0, X[rb0:rb1], XD[rb0:rb1],
+                            XW[rb0:rb1], TT[rb0:rb1], TWV[rb0:rb1], IT[rb0:rb1], TLb, PRb, frows,
+                            FE, FQ, nfield, stats)  # fmt: skip
+                        inflight.append((job, m_end, rb0, rb1, (TLb, PRb, frows, FE, FQ, nfield)))
+                        m, cur = m_end, r_end
+                    job, m_done, rb0, rb1, buffers = inflight.popleft()
+                    job.result()
+                    if stats[3]:  # diverged: the rows after the last finite one are not numbers
+                        bad = int(stats[3]) // output_every + (
+                            1 if int(stats[3]) % output_every else 0
+                        )
+                        for arr in (X, XD, XW, TT, TWV):
+                            arr[bad + 1 :] = np.nan
+                        for later in inflight:  # they return at once (stats[3] is set)
+                            later[0].result()
+                        inflight.clear()
+                        m = m_done = n_steps
+                        rb1 = n_out
+                    emit((m_done, rb0, rb1, buffers))
+            finally:
+                for job, *_ in inflight:  # the march is never left running behind an exception
+                    job.cancel()
         if on_block is not None and last < n_out:
             on_block(last, n_out)
         if has_tanks:
@@ -582,15 +591,14 @@ def _compiled_step_inputs(kernel, state, n_steps, ncol, tau, tau_wf, env, waves)
             np.ascontiguousarray(env) if env is not None else z4)  # fmt: skip
     if waves is None:
         z = np.zeros(0)
-        wv = (False, z, z, z, z, z, z, z, np.zeros(2), np.zeros((2, 0, 6)), np.zeros((2, 0, 6)),
-              np.zeros((2, 0, 6)), False, np.ones(6), np.zeros(n_steps + 1))  # fmt: skip
+        wv = (False, z, np.zeros(1, np.int64), z, z, z, z, z, z, np.zeros(2),
+              np.zeros((2, 6, 0)), np.zeros((2, 6, 0)), np.zeros((2, 6, 0)), False, np.ones(6),
+              np.zeros(n_steps + 1))  # fmt: skip
     else:
+        from slosh_cli.coupling.kernels.compiled import wave_inputs
         from slosh_cli.vessel.dynamics import MIRROR
 
-        wv = (True, waves.beta, waves.omega, waves.k, waves.cb, waves.sb,
-              np.ascontiguousarray(waves.a.real), np.ascontiguousarray(waves.a.imag),
-              waves.grid, np.ascontiguousarray(waves.F.real), np.ascontiguousarray(waves.F.imag),
-              waves.D, bool(waves.drift), MIRROR.copy(), waves.ramp)  # fmt: skip
+        wv = (True, *wave_inputs(waves), bool(waves.drift), MIRROR.copy(), waves.ramp)
     return tabs, wv
 
 
