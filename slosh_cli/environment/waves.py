@@ -39,9 +39,9 @@ from slosh_cli.environment.spectra import (
     spreading_bins,
 )
 from slosh_cli.environment.streams import stream_rng
+from slosh_cli.environment.synthesis import harmonic_sum
 
 G = 9.81
-_CHUNK = 2_000_000  # elements of a (time × component) block evaluated at once
 
 
 # --------------------------------------------------------------------------- dispersion
@@ -165,33 +165,9 @@ class WaveField:
         return out if h.ndim == 2 else out[..., 0]
 
     def _synth(self, t, coef: np.ndarray) -> np.ndarray:
-        """Re Σ_j coef_jm e^{iω_j t} for 1-D or scalar t → shape T + (m,), chunked over t.
-
-        On a uniform time grid t_0 + nΔt the block e^{iω_j nΔt} (L × n) is computed once and
-        reused for every chunk of L steps: chunk c is Re(block @ (coef e^{iω t_c})), exact up to
-        rounding, about ten times cheaper than evaluating cos and sin at every (t, ω).
-        """
-        tt = np.atleast_1d(np.asarray(t, dtype=float))
-        if tt.ndim != 1:
-            raise ValueError("t must be a scalar or a 1-D array")
-        out = np.empty((tt.size, coef.shape[1]))
-        step = max(1, _CHUNK // max(1, self.n_components))
-        dt = (tt[-1] - tt[0]) / (tt.size - 1) if tt.size > 1 else 0.0
-        uniform = tt.size > 2 * step and np.allclose(
-            tt, tt[0] + dt * np.arange(tt.size), rtol=0.0, atol=1e-9 * max(1.0, abs(tt[-1]))
-        )
-        if uniform:
-            block = np.exp(1j * np.multiply.outer(dt * np.arange(step), self.omega))  # (L, n)
-            for i0 in range(0, tt.size, step):  # chunks: one small matrix product each
-                shifted = coef * np.exp(1j * self.omega * (tt[0] + i0 * dt))[:, None]
-                n_i = min(step, tt.size - i0)
-                out[i0 : i0 + n_i] = (block[:n_i] @ shifted).real
-        else:
-            re, im = coef.real, coef.imag
-            for i0 in range(0, tt.size, step):  # chunks bound memory; each chunk is vectorised
-                arg = np.multiply.outer(tt[i0 : i0 + step], self.omega)
-                out[i0 : i0 + step] = np.cos(arg) @ re - np.sin(arg) @ im
-        return out if np.ndim(t) else out[0]
+        """Re Σ_j coef_jm e^{iω_j t} for 1-D or scalar t → shape T + (m,)
+        (:func:`slosh_cli.environment.synthesis.harmonic_sum`)."""
+        return harmonic_sum(t, self.omega, coef)
 
 
 # --------------------------------------------------------------------------- builders

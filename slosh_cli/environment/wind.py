@@ -23,6 +23,7 @@ import numpy as np
 from slosh_cli.environment.flow import VaryingFlow
 from slosh_cli.environment.gauss_markov import GaussMarkov, bounded_gauss_markov
 from slosh_cli.environment.streams import stream_rng
+from slosh_cli.environment.synthesis import harmonic_sum
 
 RHO_AIR = 1.226  # kg/m³ (Fossen 2011 §8.1; dry air at 15 °C)
 
@@ -74,14 +75,11 @@ class Gust:
         return float(0.5 * np.sum(self.amplitude**2))
 
     def __call__(self, t) -> np.ndarray:
-        """Gust speed u_g [m/s] at times ``t`` [s] (any shape), vectorised, chunked over t."""
+        """Gust speed u_g [m/s] at times ``t`` [s] (any shape): Re Σ_i a_i e^{iφ_i} e^{i2πf_i t}
+        (:func:`slosh_cli.environment.synthesis.harmonic_sum`)."""
         tt = np.asarray(t, dtype=float)
-        flat = tt.reshape(-1)
-        out = np.empty(flat.size)
-        step = max(1, 2_000_000 // max(1, self.amplitude.size))
-        for i0 in range(0, flat.size, step):
-            arg = 2.0 * math.pi * np.multiply.outer(flat[i0 : i0 + step], self.frequency)
-            out[i0 : i0 + step] = np.cos(arg + self.phase) @ self.amplitude
+        coef = (self.amplitude * np.exp(1j * self.phase))[:, None]
+        out = harmonic_sum(tt.reshape(-1), 2.0 * math.pi * self.frequency, coef)[:, 0]
         return out.reshape(tt.shape)
 
 
