@@ -9,8 +9,9 @@ the tank set-up cache (:mod:`slosh_cli.tank.cache`) in a folder of the benchmark
 
 1. the set-up cold (empty cache: condensation and the dense eigenproblem) and warm (the model
    read back), from the files' ``/coupling`` attributes;
-2. the 3-hour storm with a warm cache: wall time set-up included, real-time factor, µs per step,
-   peak memory (RSS) and the file size; the wall time of 1 h and 2 h too (linear growth: the
+2. the 3-hour storm with a warm cache, run REPEATS times (the median reported, each run with
+   the share of the cores the host took, "steal": the machine is a shared VM): wall time set-up
+   included, real-time factor, µs per step, peak memory (RSS) and the file size; the wall time of 1 h and 2 h too (linear growth: the
    march time per simulated hour of each, and its spread);
 3. the reduced tank model (``tanks[0].modes: REDUCED_MODES``, static residual) on the same 3 h
    storm: its real-time factor and the relative differences from the full model of the peak and
@@ -34,8 +35,10 @@ from pathlib import Path
 import numpy as np
 
 CASE = Path(__file__).resolve().parents[2] / "cases" / "supply80_coupled_tank.yaml"
-#: sloshing modes of the reduced model (of 1 784): the 1 % target on the baseline storm
+#: sloshing modes of the reduced model (of the 472 forced): the 1 % target on the baseline storm
 REDUCED_MODES = 20
+#: runs of the full 3-hour storm (the median is reported: the machine is a shared VM)
+REPEATS = 3
 
 
 def _child(spec: str) -> None:
@@ -72,6 +75,7 @@ def _run(tmp: Path, name: str, cache: Path, **spec) -> dict:
     # as `slosh run` (slosh_cli/cli): one BLAS thread; the march has the other core
     env = {"OPENBLAS_NUM_THREADS": "1", **os.environ, "SLOSH_CACHE_DIR": str(cache)}
     arg = json.dumps({"out": str(out), **spec})
+    s0 = _steal_ticks()
     t0 = time.perf_counter()
     done = subprocess.run(
         [
@@ -85,10 +89,14 @@ def _run(tmp: Path, name: str, cache: Path, **spec) -> dict:
         check=False,
     )
     wall = time.perf_counter() - t0
+    s1 = _steal_ticks()
     if done.returncode != 0:
         raise RuntimeError(f"benchmark run {name} failed:\n{done.stderr[-2000:]}")
     res = json.loads(done.stdout.strip().splitlines()[-1])
     res["wall_s"] = wall
+    # CPU time the host took from this machine's cores during the run (a shared VM): its share
+    ncpu = os.cpu_count() or 1
+    res["steal"] = (s1 - s0) / (os.sysconf("SC_CLK_TCK") * wall * ncpu) if s0 >= 0 else np.nan
     path = Path(res["path"])
     res["file_mib"] = path.stat().st_size / 2**20
     with h5py.File(path) as f:
@@ -107,6 +115,15 @@ def _run(tmp: Path, name: str, cache: Path, **spec) -> dict:
             res["stats"] = _statistics(f)
     path.unlink()
     return res
+
+
+def _steal_ticks() -> int:
+    """The machine's steal time so far [clock ticks] (/proc/stat), or −1 where there is none."""
+    try:
+        fields = Path("/proc/stat").read_text().splitlines()[0].split()
+        return int(fields[8]) if fields[0] == "cpu" and len(fields) > 8 else -1
+    except (OSError, ValueError):
+        return -1
 
 
 def _statistics(f) -> dict:
@@ -138,7 +155,8 @@ def bench_coupled(hours: float = 3.0, echo=print) -> dict:
         _run(tmp, "compile-ship", tmp / "other-cache", duration=2.0, ship=True)
         cold = _run(tmp, "cold", cache, duration=60.0)
         warm = {h: _run(tmp, f"warm{h}", cache, duration=3600.0 * h) for h in (1, 2)}
-        full = _run(tmp, "full", cache, duration=duration)
+        fulls = [_run(tmp, f"full{i}", cache, duration=duration) for i in range(REPEATS)]
+        full = sorted(fulls, key=lambda r: r["wall_s"])[len(fulls) // 2]  # the median run
         reduced_cold = _run(tmp, "reduced-cold", cache, duration=60.0, modes=REDUCED_MODES)
         reduced = _run(tmp, "reduced", cache, duration=duration, modes=REDUCED_MODES)
         unc = _run(tmp, "uncoupled", cache, duration=3600.0, uncoupled=True)
@@ -152,8 +170,8 @@ def bench_coupled(hours: float = 3.0, echo=print) -> dict:
             reduced["stats"][k][1] / full["stats"][k][1] - 1.0)
         for k in full["stats"]
     }  # fmt: skip
-    res.update(cold=cold, warm=warm, full=full, reduced=reduced, uncoupled=unc, ship=ship,
-               rtf=rtf, rtf_reduced=duration / reduced["wall_s"], per_hour=per_hour,
+    res.update(cold=cold, warm=warm, full=full, fulls=fulls, reduced=reduced, uncoupled=unc,
+               ship=ship, rtf=rtf, rtf_reduced=duration / reduced["wall_s"], per_hour=per_hour,
                spread=spread, diffs=diffs)  # fmt: skip
     load = os.getloadavg()
     echo(f"coupled: {CASE.name}, default mesh, dt = {dt:g} s, standard HDF5 outputs; each run a "
@@ -164,6 +182,15 @@ def bench_coupled(hours: float = 3.0, echo=print) -> dict:
          f"included -> real-time factor {rtf:.0f} (target >= 1000); march {full['march_s']:.2f} s "
          f"({full['march_s'] / n * 1e6:.1f} us/step with outputs); iterations per step "
          f"{full['iterations_mean']:.3f}")  # fmt: skip
+    echo(
+        f"    {REPEATS} runs: "
+        + ", ".join(
+            f"{r['wall_s']:.2f} s (real-time factor {duration / r['wall_s']:.0f}, host steal "
+            f"{100 * r['steal']:.0f} % of the cores)"
+            for r in fulls
+        )
+        + "; the median is reported"
+    )
     echo(f"    CPU: {full['cpu_s']:.2f} s in all; compiled steps {full['march_cpu_s']:.2f} s on "
          f"one core while the outputs took {full['output_cpu_s']:.2f} s on the other -> "
          f"{full['idle_estimate_s']:.2f} s on an idle machine (real-time factor "
