@@ -57,15 +57,14 @@ def assemble_3d(tm: TankMesh, rho: float, sound_speed: float, g: float) -> FEMod
         M = _mass.assemble(basis) / sound_speed**2
     else:
         M = K * 0.0
-    bnd = np.concatenate([tm.wall, tm.free_surface])
-    fb_all = skfem.FacetBasis(mesh, elem, facets=bnd, intorder=3)
     fb_wall = skfem.FacetBasis(mesh, elem, facets=tm.wall, intorder=3)
     Lw = np.vstack([f.assemble(fb_wall) for f in _RIGID])
-    Ball = np.vstack([f.assemble(fb_all) for f in _RIGID])
+    Ball = Lw  # the closed boundary: the walls' integrals plus the free surface's
     if len(tm.free_surface):
         fb_fs = skfem.FacetBasis(mesh, elem, facets=tm.free_surface, intorder=3)
         M = M + _mass.assemble(fb_fs) / g
         weights_all = _ONE.assemble(fb_fs)
+        Ball = Lw + np.vstack([f.assemble(fb_fs) for f in _RIGID])
     else:
         weights_all = np.zeros(n)
     fs = tm.free_surface_nodes

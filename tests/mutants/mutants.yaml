@@ -9,20 +9,20 @@
 # ------------------------------------------------------------------ forcing (FE right-hand side)
 - name: fem-B-rot-x
   file: slosh_cli/fem/assembly.py
-  original: "Ball = np.vstack([f.assemble(fb_all) for f in _RIGID])"
-  replacement: "Ball = np.vstack([f.assemble(fb_all) for f in _RIGID]) * np.array([1.0, 1.0, 1.0, -1.0, 1.0, 1.0])[:, None]"
+  original: "Ball = Lw + np.vstack([f.assemble(fb_fs) for f in _RIGID])"
+  replacement: "Ball = (Lw + np.vstack([f.assemble(fb_fs) for f in _RIGID])) * np.array([1.0, 1.0, 1.0, -1.0, 1.0, 1.0])[:, None]"
   physics: "sign of B's column 3 alone (not the wall loads L): the roll-acceleration forcing −ρ ∮ N (x × n)_x dΓ (paper eq. 8)"
   tests: [tests/tank/test_response.py, tests/tank/test_modal.py, tests/coupling/kernels/test_modal_newmark.py]
 - name: fem-B-rot-y
   file: slosh_cli/fem/assembly.py
-  original: "Ball = np.vstack([f.assemble(fb_all) for f in _RIGID])"
-  replacement: "Ball = np.vstack([f.assemble(fb_all) for f in _RIGID]) * np.array([1.0, 1.0, 1.0, 1.0, -1.0, 1.0])[:, None]"
+  original: "Ball = Lw + np.vstack([f.assemble(fb_fs) for f in _RIGID])"
+  replacement: "Ball = (Lw + np.vstack([f.assemble(fb_fs) for f in _RIGID])) * np.array([1.0, 1.0, 1.0, 1.0, -1.0, 1.0])[:, None]"
   physics: "sign of B's column 4 alone (not the wall loads L): the pitch-acceleration forcing −ρ ∮ N (x × n)_y dΓ (paper eq. 8)"
   tests: [tests/tank/test_response.py, tests/tank/test_modal.py, tests/coupling/kernels/test_modal_newmark.py]
 - name: fem-B-rot-z
   file: slosh_cli/fem/assembly.py
-  original: "Ball = np.vstack([f.assemble(fb_all) for f in _RIGID])"
-  replacement: "Ball = np.vstack([f.assemble(fb_all) for f in _RIGID]) * np.array([1.0, 1.0, 1.0, 1.0, 1.0, -1.0])[:, None]"
+  original: "Ball = Lw + np.vstack([f.assemble(fb_fs) for f in _RIGID])"
+  replacement: "Ball = (Lw + np.vstack([f.assemble(fb_fs) for f in _RIGID])) * np.array([1.0, 1.0, 1.0, 1.0, 1.0, -1.0])[:, None]"
   physics: "sign of B's column 5 alone (not the wall loads L): the yaw-acceleration forcing −ρ ∮ N (x × n)_z dΓ (paper eq. 8)"
   tests: [tests/tank/test_response.py, tests/tank/test_modal.py, tests/coupling/kernels/test_modal_newmark.py]
 - name: fem-forms-rot-x

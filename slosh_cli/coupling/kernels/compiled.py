@@ -144,31 +144,41 @@ def nonlinear(x, vc, bc, vw, bw, wf, prm, out):
     if prm[4] != 0.0:
         out[9] -= prm[4] * abs(pp) * pp
     if prm[0] > 0.0:
-        nu = np.empty(6)
-        for i in range(6):
-            nu[i] = x[6 + i] - wf[i]
-        uu, vv, ww, p2, q2, r2 = nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]
-        a = np.zeros(12)
-        for i in range(6):
-            s_rb = 0.0
-            s_a = 0.0
-            for j in range(6):
-                s_rb += prm[_MRB + 6 * i + j] * nu[j]
-                s_a += prm[_ACOR + 6 * i + j] * nu[j]
-            a[i] = s_rb
-            a[6 + i] = s_a - prm[_ACOR + 6 * i] * uc - prm[_ACOR + 6 * i + 1] * vcb
+        uu, vv, ww = x[6] - wf[0], x[7] - wf[1], x[8] - wf[2]
+        p2, q2, r2 = x[9] - wf[3], x[10] - wf[4], x[11] - wf[5]
         for blk in range(2):
-            off = 6 * blk
+            base = _ACOR if blk else _MRB  # M_RB ν, then A_cor ν − A_cor[:, :2] ν_c
             x1 = uu - (uc if blk else 0.0)
             y1 = vv - (vcb if blk else 0.0)
-            a1x, a1y, a1z = a[off], a[off + 1], a[off + 2]
-            a2x, a2y, a2z = a[off + 3], a[off + 4], a[off + 5]
+            nu6 = (uu, vv, ww, p2, q2, r2, uc, vcb, blk)
+            a1x, a1y, a1z = (
+                _row6(prm, base, 0, *nu6),
+                _row6(prm, base, 1, *nu6),
+                _row6(prm, base, 2, *nu6),
+            )
+            a2x, a2y, a2z = (
+                _row6(prm, base, 3, *nu6),
+                _row6(prm, base, 4, *nu6),
+                _row6(prm, base, 5, *nu6),
+            )
             out[6] -= q2 * a1z - r2 * a1y
             out[7] -= r2 * a1x - p2 * a1z
             out[8] -= p2 * a1y - q2 * a1x
             out[9] -= (y1 * a1z - ww * a1y) + (q2 * a2z - r2 * a2y)
             out[10] -= (ww * a1x - x1 * a1z) + (r2 * a2x - p2 * a2z)
             out[11] -= (x1 * a1y - y1 * a1x) + (p2 * a2y - q2 * a2x)
+
+
+@njit(cache=True, error_model="numpy")
+def _row6(prm, base, i, u, v, w, p, q, r, uc, vcb, cur):
+    """Row i of the 6 × 6 matrix at ``prm[base:]`` times ν (:func:`nonlinear`); with ``cur``
+    minus its first two columns times the current (u_c, v_c)."""
+    o = base + 6 * i
+    s = prm[o] * u + prm[o + 1] * v + prm[o + 2] * w + prm[o + 3] * p + prm[o + 4] * q
+    s += prm[o + 5] * r
+    if cur:
+        s -= prm[o] * uc + prm[o + 1] * vcb
+    return s
 
 
 def nonlinear_function(p):
@@ -192,7 +202,7 @@ ANCHOR = 64
 
 @njit(cache=True, fastmath=True, error_model="numpy")
 def _wave_loads(t, x, y, psi, gbeta, goff, omega, k, cb, sb, a_re, a_im, grid, F_re, F_im, D,
-                drift, mirror, out1, out2, zc, zs, rc, rs, track, cr, ci):  # fmt: skip
+                drift, mirror, out1, out2, zc, zs, rc, rs, track, cr, ci, pq):  # fmt: skip
     """Per-step first-order and Newman drift loads (6,) each at the pose (x, y, ψ) and time t
     (:meth:`slosh_cli.vessel.wave_loads.WaveLoadTable.at`, the reference), into out1, out2.
 
@@ -207,37 +217,46 @@ def _wave_loads(t, x, y, psi, gbeta, goff, omega, k, cb, sb, a_re, a_im, grid, F
     complex product each instead of a cosine and a sine, as exact (the rounding of a product,
     2e-16, against that of cos(ω t) at ω t ~ 10⁴ rad, 1e-12); the caller re-evaluates every
     :data:`ANCHOR` steps and at the start of each call. (cr, ci): work arrays, the complex
-    amplitudes a_j e^{i(ω_j t − k_j·r)}."""
+    amplitudes a_j e^{i(ω_j t − k_j·r)}; ``pq`` (4 × 6) work array of the drift sums."""
     ng = grid.size
     exact = track[0] == 0.0  # exact phase: the first step of a block and every ANCHOR steps
     dx, dy = x - track[1], y - track[2]
-    for j in range(omega.size):
-        if exact:
+    nw = omega.size
+    if exact:
+        for j in range(nw):
             ph = omega[j] * t - k[j] * (x * cb[j] + y * sb[j])
-            c_, s_ = math.cos(ph), math.sin(ph)
-        else:  # last step's phasor turned by ω Δt (rc, rs) and by −k·Δr (docstring)
-            dl = -k[j] * (dx * cb[j] + dy * sb[j])
-            if abs(dl) < 1e-2:  # Taylor to the 7th order: 1e-2^8/8! < 3e-21
+            zc[j], zs[j] = math.cos(ph), math.sin(ph)
+    else:  # last step's phasors turned by ω Δt (rc, rs) and by −k·Δr (docstring)
+        big = 0.0
+        for j in range(nw):  # the phase increments −k·Δr, first (cr: work space)
+            cr[j] = -k[j] * (dx * cb[j] + dy * sb[j])
+            big = max(big, abs(cr[j]))
+        if big < 1e-2:  # Taylor to the 7th order: 1e-2^8/8! < 3e-21; one branch-free sweep
+            for j in range(nw):
+                dl = cr[j]
                 d2 = dl * dl
                 cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 / 720.0))
                 sd = dl * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)))
-            else:
-                cd, sd = math.cos(dl), math.sin(dl)
-            er = zc[j] * rc[j] - zs[j] * rs[j]
-            ei = zc[j] * rs[j] + zs[j] * rc[j]
-            c_ = er * cd - ei * sd
-            s_ = er * sd + ei * cd
-        zc[j], zs[j] = c_, s_
-        cr[j] = a_re[j] * c_ - a_im[j] * s_
-        ci[j] = a_re[j] * s_ + a_im[j] * c_
+                er = zc[j] * rc[j] - zs[j] * rs[j]
+                ei = zc[j] * rs[j] + zs[j] * rc[j]
+                zc[j] = er * cd - ei * sd
+                zs[j] = er * sd + ei * cd
+        else:
+            for j in range(nw):
+                cd, sd = math.cos(cr[j]), math.sin(cr[j])
+                er = zc[j] * rc[j] - zs[j] * rs[j]
+                ei = zc[j] * rs[j] + zs[j] * rc[j]
+                zc[j] = er * cd - ei * sd
+                zs[j] = er * sd + ei * cd
+    for j in range(nw):
+        cr[j] = a_re[j] * zc[j] - a_im[j] * zs[j]
+        ci[j] = a_re[j] * zs[j] + a_im[j] * zc[j]
     track[0], track[1], track[2] = 1.0, x, y
-    P_re = np.zeros(6)
-    P_im = np.zeros(6)
-    Q_re = np.zeros(6)
-    Q_im = np.zeros(6)
+    P_re, P_im, Q_re, Q_im = pq[0], pq[1], pq[2], pq[3]
     for d in range(6):
         out1[d] = 0.0
         out2[d] = 0.0
+        P_re[d] = P_im[d] = Q_re[d] = Q_im[d] = 0.0
     for g in range(gbeta.size):
         b = math.pi - ((math.pi - (gbeta[g] - psi)) % (2.0 * math.pi))
         neg = b < 0.0
@@ -254,26 +273,25 @@ def _wave_loads(t, x, y, psi, gbeta, goff, omega, k, cb, sb, a_re, a_im, grid, F
             f = 1.0
         f0 = 1.0 - f
         o, e = goff[g], goff[g + 1]
+        i1 = i0 + 1
         for d in range(6):
             m = mirror[d] if neg else 1.0  # the loads of the mirrored heading (±1)
-            Ar, Br = F_re[i0, d, o:e], F_re[i0 + 1, d, o:e]
-            Ai, Bi = F_im[i0, d, o:e], F_im[i0 + 1, d, o:e]
-            c0, c1 = cr[o:e], ci[o:e]
             s1 = 0.0
-            for jj in range(e - o):
-                s1 += c0[jj] * (Ar[jj] * f0 + Br[jj] * f) - c1[jj] * (Ai[jj] * f0 + Bi[jj] * f)
+            for j in range(o, e):
+                s1 += cr[j] * (F_re[i0, d, j] * f0 + F_re[i1, d, j] * f) - ci[j] * (
+                    F_im[i0, d, j] * f0 + F_im[i1, d, j] * f
+                )
             out1[d] += m * s1
             if drift:
-                Ad, Bd = D[i0, d, o:e], D[i0 + 1, d, o:e]
                 pr = pi = qr = qi = 0.0
-                for jj in range(e - o):
-                    dj = Ad[jj] * f0 + Bd[jj] * f
+                for j in range(o, e):
+                    dj = D[i0, d, j] * f0 + D[i1, d, j] * f
                     sq = math.sqrt(abs(dj))
                     sg = math.copysign(sq, dj)
-                    pr += c0[jj] * sq
-                    pi += c1[jj] * sq
-                    qr += c0[jj] * sg
-                    qi += c1[jj] * sg
+                    pr += cr[j] * sq
+                    pi += ci[j] * sq
+                    qr += cr[j] * sg
+                    qi += ci[j] * sg
                 P_re[d] += pr
                 P_im[d] += pi
                 Q_re[d] += m * qr
@@ -420,6 +438,8 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
     nw = wv_omega.size
     wzc, wzs = np.empty(nw), np.empty(nw)  # the components' phasors (_wave_loads)
     wcr, wci = np.empty(nw), np.empty(nw)
+    wpq = np.empty((4, 6))
+    rhs = np.empty(6)
     wrc, wrs = np.cos(wv_omega * dt), np.sin(wv_omega * dt)
     wtrack = np.zeros(3)
     d = np.empty(12)
@@ -445,7 +465,7 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
                 _wave_loads((m + 1) * dt, lfp[0], lfp[1], lfp[5], wv_beta, wv_goff, wv_omega,
                             wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim, wv_D,
                             wv_drift, wv_mirror, w1, w2, wzc, wzs, wrc, wrs, wtrack, wcr,
-                            wci)  # fmt: skip
+                            wci, wpq)  # fmt: skip
             else:
                 wtrack[0] = 0.0
                 for i in range(6):
@@ -492,7 +512,8 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
                         for i in range(6):
                             t0t[c, t_, i] = t0n[c, t_, i]
                 if fb:
-                    rhs = np.zeros(6)
+                    for i in range(6):
+                        rhs[i] = 0.0
                     for t_ in range(ntank):  # τ0 = Σ_t T_b W0 η* … (body axes about CO)
                         for i in range(6):
                             s = 0.0
