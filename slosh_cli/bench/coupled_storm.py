@@ -11,8 +11,9 @@ the tank set-up cache (:mod:`slosh_cli.tank.cache`) in a folder of the benchmark
    read back), from the files' ``/coupling`` attributes;
 2. the 3-hour storm with a warm cache, run REPEATS times (the median reported, each run with
    the share of the cores the host took, "steal": the machine is a shared VM): wall time set-up
-   included, real-time factor, µs per step, peak memory (RSS) and the file size; the wall time of 1 h and 2 h too (linear growth: the
-   march time per simulated hour of each, and its spread);
+   included, real-time factor, µs per step, peak memory (RSS) and the file size; the wall time
+   of 1 h and 2 h too (linear growth: the march time per simulated hour of each, and its
+   spread);
 3. the reduced tank model (``tanks[0].modes: REDUCED_MODES``, static residual) on the same 3 h
    storm: its real-time factor and the relative differences from the full model of the peak and
    significant (4σ) roll, slosh height at the probes, base shear and overturning moment;

@@ -217,9 +217,9 @@ def _prepare_modal(model, motion, dt, comps, post, q0, p_fs0s, pops, damping=0.0
     models = {}
     timings: dict = {}
     for key, (fe, ops) in groups.items():
-        mm = build_modal_cached(fe, model.mesh.grid[fe.dofs], ops)
         p0s = [p0 for c, p0 in zip(comps, p_fs0s, strict=True) if c.fe is fe]
-        mm = tank_modal.drop_unforced(mm, _size(fe), p0s)  # exact: no approximation
+        # without the modes no rigid motion forces (exact: tank.modal.drop_unforced)
+        mm = build_modal_cached(fe, model.mesh.grid[fe.dofs], ops, unforced=(_size(fe), p0s))
         merge_timings(timings, mm.timings)
         if modes is not None:
             count = modes if isinstance(modes, int) else None

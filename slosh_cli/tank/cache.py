@@ -15,6 +15,10 @@ exactly what it is computed from:
   (:mod:`slosh_cli.tank.modal`, :mod:`slosh_cli.fem.linalg`), so a change of the algorithm never
   reads an old entry.
 
+A run keeps, beside the full model, the model without its unforced modes
+(:func:`slosh_cli.tank.modal.drop_unforced`; key: the full model's, the tank size and the initial
+free surfaces), which it reads back instead: a quarter of the bytes on the paper's tank.
+
 A hit gives the same arrays as the computation that stored them (bit for bit: the file holds
 the float64 arrays). Entries are ``<key>.npz`` files of plain arrays (no pickles), written to a
 temporary name and renamed, so parallel sweep workers may fill the cache at once.
@@ -120,6 +124,7 @@ def _pack(mm) -> dict:
             json.dumps([list(k) if isinstance(k, tuple) else k for k in mm.ops])
         ),  # fmt: skip
         "timings": np.array(json.dumps(mm.timings)),
+        "unforced": np.array(mm.unforced),
     }
     for i, P in enumerate(mm.ops.values()):
         out[f"op{i}_eta"] = P.eta
@@ -154,6 +159,7 @@ def _unpack(z):
         harmonic=None if harmonic < 0 else harmonic,
         ops=ops,
         timings=timings,
+        unforced=int(z["unforced"]) if "unforced" in z.files else 0,
     )
 
 
@@ -190,27 +196,58 @@ def store(key: str, mm, folder: Path | None = None) -> Path | None:
     return dest / f"{key}.npz"
 
 
-def build_modal_cached(fe: FEModel, grid=None, ops=None, method: str = "trailing"):
+def _unforced_key(key: str, length: float, p_fs0s) -> str:
+    """The key of the model of ``key`` without its unforced modes for the tank size ``length``
+    and the initial free surfaces ``p_fs0s`` (:func:`slosh_cli.tank.modal.drop_unforced`)."""
+    h = hashlib.blake2b(digest_size=20)
+    h.update(f"{key}-unforced-{float(length)!r}".encode())
+    for p in p_fs0s:
+        if p is None:
+            h.update(b"none")
+        else:
+            _feed_array(h, np.asarray(p, dtype=float))
+    return h.hexdigest()
+
+
+def build_modal_cached(fe: FEModel, grid=None, ops=None, method: str = "trailing", *,
+                       unforced=None):  # fmt: skip
     """:func:`slosh_cli.tank.modal.build_modal` through the cache: the stored model when the
-    key is there, else computed and stored. ``timings`` gains ``cache`` ("hit", "miss" or
-    "off") and ``cache_load_s`` or ``cache_store_s``."""
-    from slosh_cli.tank.modal import build_modal
+    key is there, else computed and stored. ``unforced``: None, or (length [m], p_fs0s) for the
+    model without its unforced modes (:func:`slosh_cli.tank.modal.drop_unforced`), kept as an
+    entry of its own — on the paper's tank a quarter of the full model's bytes, read back in a
+    third of the time. ``timings`` gains ``cache`` ("hit", "miss" or "off") and ``cache_load_s``
+    or ``cache_store_s``."""
+    from slosh_cli.tank.modal import build_modal, drop_unforced
+
+    def finish(mm):
+        return mm if unforced is None else drop_unforced(mm, *unforced)
 
     ops = dict(ops or {})
     folder = cache_dir()
     if folder is None:
         mm = build_modal(fe, grid, ops, method)
         mm.timings["cache"] = "off"
-        return mm
+        return finish(mm)
     t0 = time.perf_counter()
     key = key_of(fe, grid, ops, method)
+    ukey = None if unforced is None else _unforced_key(key, *unforced)
+    if ukey is not None:
+        mm = load(ukey, folder)
+        if mm is not None:
+            mm.timings.clear()
+            mm.timings.update(cache="hit", cache_load_s=time.perf_counter() - t0)
+            return mm
     mm = load(key, folder)
     if mm is not None:
         mm.timings.clear()
         mm.timings.update(cache="hit", cache_load_s=time.perf_counter() - t0)
+    else:
+        mm = build_modal(fe, grid, ops, method)
+        t1 = time.perf_counter()
+        store(key, mm, folder)
+        mm.timings.update(cache="miss", cache_store_s=time.perf_counter() - t1)
+    if ukey is None:
         return mm
-    mm = build_modal(fe, grid, ops, method)
-    t1 = time.perf_counter()
-    store(key, mm, folder)
-    mm.timings.update(cache="miss", cache_store_s=time.perf_counter() - t1)
-    return mm
+    reduced = finish(mm)
+    store(ukey, reduced, folder)
+    return reduced

@@ -435,6 +435,7 @@ def test_consistency_the_unforced_modes_left_out_change_no_result(monkeypatch):
     assert mm.n_modes == 1 + nx // 2 + ny // 2 + (nx // 2) * (ny // 2) == 473
     assert mm.unforced == nx * ny - 473
     monkeypatch.setattr(modal, "drop_unforced", lambda mm, *a, **k: mm)
+    monkeypatch.setenv("SLOSH_CACHE_DIR", "off")  # not the stored model without them
     full = run()
     assert full["setup"].runs[0].steppers[0].model.n_modes == nx * ny
     pairs = [(pruned[k], full[k]) for k in ("eta", "nu", "nu_dot", "tau_tanks")]

@@ -103,3 +103,23 @@ def test_an_unwritable_cache_is_not_an_error(tmp_path, monkeypatch):
     mm = cache.build_modal_cached(fe, grid, ops)
     assert mm.timings["cache"] == "miss"
     _same(mm, md.build_modal(fe, grid, ops))
+
+
+def test_the_model_without_its_unforced_modes_is_an_entry_of_its_own(folder):
+    """``unforced=(length, p_fs0s)``: the stored reduced model equals drop_unforced of a fresh
+    build_modal bit for bit, hits on the second call, and another initial surface is another
+    entry (it may keep another mode)."""
+    fe, grid, ops = _model()
+    first = cache.build_modal_cached(fe, grid, ops, unforced=(1.0, [None]))
+    ref = md.drop_unforced(md.build_modal(fe, grid, ops), 1.0, [None])
+    assert first.n_modes < len(fe.fs) and first.unforced == len(fe.fs) - first.n_modes
+    assert len(list((folder / "modal").glob("*.npz"))) == 2  # the full model and this one
+    second = cache.build_modal_cached(fe, grid, ops, unforced=(1.0, [None]))
+    assert second.timings["cache"] == "hit" and second.unforced == ref.unforced
+    _same(second, ref)
+    full = md.build_modal(fe, grid, ops)
+    drop = np.setdiff1d(np.arange(full.n_modes), md.excited_modes(full, 1.0))
+    p0 = full.phi[:, drop[0]]
+    third = cache.build_modal_cached(fe, grid, ops, unforced=(1.0, [p0]))
+    assert third.n_modes > first.n_modes
+    assert len(list((folder / "modal").glob("*.npz"))) == 3
