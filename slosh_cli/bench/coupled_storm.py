@@ -204,10 +204,12 @@ def bench_coupled(hours: float = 3.0, echo=print) -> dict:
     echo("  linear growth, march time per simulated hour: "
          + ", ".join(f"{h:g} h: {v:.2f} s" for h, v in per_hour.items())
          + f" (largest deviation from their mean {100 * spread:.1f} %, target 10 %); wall "
-         + ", ".join(f"{h} h {warm[h]['wall_s']:.2f} s" for h in warm))  # fmt: skip
+         + ", ".join(f"{h} h {warm[h]['wall_s']:.2f} s (steal {100 * warm[h]['steal']:.0f} %)"
+                     for h in warm))  # fmt: skip
     echo(f"  reduced model, {REDUCED_MODES} sloshing modes + static residual: set-up cold "
          f"{reduced_cold['setup_s']:.2f} s, {hours:g} h in {reduced['wall_s']:.2f} s -> real-time "
-         f"factor {res['rtf_reduced']:.0f}; against the full model "
+         f"factor {res['rtf_reduced']:.0f} (host steal {100 * reduced['steal']:.0f} %); against "
+         f"the full model "
          f"(peak, significant):")  # fmt: skip
     for k, (dp, ds) in diffs.items():
         echo(f"    {k:27s} {100 * dp:+.2f} %  {100 * ds:+.2f} %  (target within 1 %)")
