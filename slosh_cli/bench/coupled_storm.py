@@ -61,11 +61,18 @@ def _child(spec: str) -> None:
         case.simulation.coupled = False
     if s.get("ship"):
         case.tanks = []
-    path = run(case, Path(s["out"]))
+    marks = []  # (simulated fraction, wall clock [s]) as the march passes each tenth of the run
+
+    def progress(step, n_steps):
+        if not marks or step * 10 >= (len(marks)) * n_steps:
+            marks.append((step / max(n_steps, 1), time.perf_counter() - t0))
+
+    path = run(case, Path(s["out"]), progress=progress)
     wall = time.perf_counter() - t0
     ru = resource.getrusage(resource.RUSAGE_SELF)
     print(json.dumps({"inner_wall_s": wall, "rss_mib": ru.ru_maxrss / 1024.0,
-                      "cpu_s": ru.ru_utime + ru.ru_stime, "path": str(path)}))  # fmt: skip
+                      "cpu_s": ru.ru_utime + ru.ru_stime, "path": str(path),
+                      "marks": marks}))  # fmt: skip
 
 
 def _run(tmp: Path, name: str, cache: Path, **spec) -> dict:
@@ -118,6 +125,16 @@ def _run(tmp: Path, name: str, cache: Path, **spec) -> dict:
     return res
 
 
+def _hourly(marks, hours: float) -> list[float]:
+    """Wall time [s] of each simulated hour of a run from its progress marks (fraction, wall
+    clock), linearly interpolated at the whole hours."""
+    if len(marks) < 2 or hours < 1:
+        return []
+    f, w = np.array(marks, dtype=float).T
+    at = np.interp(np.arange(int(round(hours)) + 1) / hours, f, w)
+    return [float(x) for x in np.diff(at)]
+
+
 def _steal_ticks() -> int:
     """The machine's steal time so far [clock ticks] (/proc/stat), or −1 where there is none."""
     try:
@@ -166,6 +183,8 @@ def bench_coupled(hours: float = 3.0, echo=print) -> dict:
     per_hour = {1: warm[1]["march_s"], 2: warm[2]["march_s"] / 2, hours: full["march_s"] / hours}
     mean = float(np.mean(list(per_hour.values())))
     spread = max(abs(v / mean - 1.0) for v in per_hour.values())
+    inner = _hourly(full["marks"], hours)  # the wall time of each simulated hour of one run
+    inner_spread = max(abs(v / np.mean(inner) - 1.0) for v in inner) if inner else np.nan
     diffs = {
         k: (reduced["stats"][k][0] / full["stats"][k][0] - 1.0,
             reduced["stats"][k][1] / full["stats"][k][1] - 1.0)
@@ -173,7 +192,7 @@ def bench_coupled(hours: float = 3.0, echo=print) -> dict:
     }  # fmt: skip
     res.update(cold=cold, warm=warm, full=full, fulls=fulls, reduced=reduced, uncoupled=unc,
                ship=ship, rtf=rtf, rtf_reduced=duration / reduced["wall_s"], per_hour=per_hour,
-               spread=spread, diffs=diffs)  # fmt: skip
+               spread=spread, diffs=diffs, inner=inner, inner_spread=inner_spread)  # fmt: skip
     load = os.getloadavg()
     echo(f"coupled: {CASE.name}, default mesh, dt = {dt:g} s, standard HDF5 outputs; each run a "
          f"fresh process timed from outside (load average before: {load[0]:.2f})")  # fmt: skip
@@ -206,6 +225,11 @@ def bench_coupled(hours: float = 3.0, echo=print) -> dict:
          + f" (largest deviation from their mean {100 * spread:.1f} %, target 10 %); wall "
          + ", ".join(f"{h} h {warm[h]['wall_s']:.2f} s (steal {100 * warm[h]['steal']:.0f} %)"
                      for h in warm))  # fmt: skip
+    echo(
+        "    within the 3-hour run (the march's progress): wall time of hour "
+        + ", ".join(f"{i + 1}: {v:.2f} s" for i, v in enumerate(inner))
+        + f" (largest deviation from their mean {100 * inner_spread:.1f} %, target 10 %)"
+    )
     echo(f"  reduced model, {REDUCED_MODES} sloshing modes + static residual: set-up cold "
          f"{reduced_cold['setup_s']:.2f} s, {hours:g} h in {reduced['wall_s']:.2f} s -> real-time "
          f"factor {res['rtf_reduced']:.0f} (host steal {100 * reduced['steal']:.0f} %); against "
