@@ -144,31 +144,41 @@ def nonlinear(x, vc, bc, vw, bw, wf, prm, out):
     if prm[4] != 0.0:
         out[9] -= prm[4] * abs(pp) * pp
     if prm[0] > 0.0:
-        nu = np.empty(6)
-        for i in range(6):
-            nu[i] = x[6 + i] - wf[i]
-        uu, vv, ww, p2, q2, r2 = nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]
-        a = np.zeros(12)
-        for i in range(6):
-            s_rb = 0.0
-            s_a = 0.0
-            for j in range(6):
-                s_rb += prm[_MRB + 6 * i + j] * nu[j]
-                s_a += prm[_ACOR + 6 * i + j] * nu[j]
-            a[i] = s_rb
-            a[6 + i] = s_a - prm[_ACOR + 6 * i] * uc - prm[_ACOR + 6 * i + 1] * vcb
+        uu, vv, ww = x[6] - wf[0], x[7] - wf[1], x[8] - wf[2]
+        p2, q2, r2 = x[9] - wf[3], x[10] - wf[4], x[11] - wf[5]
         for blk in range(2):
-            off = 6 * blk
+            base = _ACOR if blk else _MRB  # M_RB ν, then A_cor ν − A_cor[:, :2] ν_c
             x1 = uu - (uc if blk else 0.0)
             y1 = vv - (vcb if blk else 0.0)
-            a1x, a1y, a1z = a[off], a[off + 1], a[off + 2]
-            a2x, a2y, a2z = a[off + 3], a[off + 4], a[off + 5]
+            nu6 = (uu, vv, ww, p2, q2, r2, uc, vcb, blk)
+            a1x, a1y, a1z = (
+                _row6(prm, base, 0, *nu6),
+                _row6(prm, base, 1, *nu6),
+                _row6(prm, base, 2, *nu6),
+            )
+            a2x, a2y, a2z = (
+                _row6(prm, base, 3, *nu6),
+                _row6(prm, base, 4, *nu6),
+                _row6(prm, base, 5, *nu6),
+            )
             out[6] -= q2 * a1z - r2 * a1y
             out[7] -= r2 * a1x - p2 * a1z
             out[8] -= p2 * a1y - q2 * a1x
             out[9] -= (y1 * a1z - ww * a1y) + (q2 * a2z - r2 * a2y)
             out[10] -= (ww * a1x - x1 * a1z) + (r2 * a2x - p2 * a2z)
             out[11] -= (x1 * a1y - y1 * a1x) + (p2 * a2y - q2 * a2x)
+
+
+@njit(cache=True, error_model="numpy")
+def _row6(prm, base, i, u, v, w, p, q, r, uc, vcb, cur):
+    """Row i of the 6 × 6 matrix at ``prm[base:]`` times ν (:func:`nonlinear`); with ``cur``
+    minus its first two columns times the current (u_c, v_c)."""
+    o = base + 6 * i
+    s = prm[o] * u + prm[o + 1] * v + prm[o + 2] * w + prm[o + 3] * p + prm[o + 4] * q
+    s += prm[o + 5] * r
+    if cur:
+        s -= prm[o] * uc + prm[o + 1] * vcb
+    return s
 
 
 def nonlinear_function(p):
@@ -190,28 +200,65 @@ def nonlinear_function(p):
 ANCHOR = 64
 
 
-@njit(cache=True, error_model="numpy")
-def _wave_loads(t, x, y, psi, beta, omega, k, cb, sb, a_re, a_im, grid, F_re, F_im, D, drift,
-                mirror, out1, out2, zc, zs, rc, rs, track):  # fmt: skip
+@njit(cache=True, fastmath=True, error_model="numpy")
+def _wave_loads(t, x, y, psi, gbeta, goff, omega, k, cb, sb, a_re, a_im, grid, F_re, F_im, D,
+                drift, mirror, out1, out2, zc, zs, rc, rs, track, cr, ci, pq):  # fmt: skip
     """Per-step first-order and Newman drift loads (6,) each at the pose (x, y, ψ) and time t
     (:meth:`slosh_cli.vessel.wave_loads.WaveLoadTable.at`, the reference), into out1, out2.
+
+    The components come grouped by direction (:func:`wave_inputs`): group g has the heading
+    ``gbeta[g]`` and the components ``goff[g]`` … ``goff[g + 1]`` − 1, so the relative heading and
+    its interpolation weights are found once per direction; the tables are (heading, DOF,
+    component), so the sums over a group's components run over contiguous memory (SIMD).
 
     The phasors e^{i(ω_j t − k_j·r)} of the components are kept in (zc, zs) from one step to the
     next: with ``track[0]`` = 0 they are evaluated (cos, sin), else last step's are turned by
     e^{iω_j Δt} (rc, rs) and e^{−ik_j·Δr} (Δr from the pose ``track[1:3]`` of the last call) — one
     complex product each instead of a cosine and a sine, as exact (the rounding of a product,
     2e-16, against that of cos(ω t) at ω t ~ 10⁴ rad, 1e-12); the caller re-evaluates every
-    :data:`ANCHOR` steps and at the start of each call."""
+    :data:`ANCHOR` steps and at the start of each call. (cr, ci): work arrays, the complex
+    amplitudes a_j e^{i(ω_j t − k_j·r)}; ``pq`` (4 × 6) work array of the drift sums."""
     ng = grid.size
-    P_re = np.zeros(6)
-    P_im = np.zeros(6)
-    Q_re = np.zeros(6)
-    Q_im = np.zeros(6)
-    for i in range(6):
-        out1[i] = 0.0
-        out2[i] = 0.0
-    for j in range(beta.size):
-        b = math.pi - ((math.pi - (beta[j] - psi)) % (2.0 * math.pi))
+    exact = track[0] == 0.0  # exact phase: the first step of a block and every ANCHOR steps
+    dx, dy = x - track[1], y - track[2]
+    nw = omega.size
+    if exact:
+        for j in range(nw):
+            ph = omega[j] * t - k[j] * (x * cb[j] + y * sb[j])
+            zc[j], zs[j] = math.cos(ph), math.sin(ph)
+    else:  # last step's phasors turned by ω Δt (rc, rs) and by −k·Δr (docstring)
+        big = 0.0
+        for j in range(nw):  # the phase increments −k·Δr, first (cr: work space)
+            cr[j] = -k[j] * (dx * cb[j] + dy * sb[j])
+            big = max(big, abs(cr[j]))
+        if big < 1e-2:  # Taylor to the 7th order: 1e-2^8/8! < 3e-21; one branch-free sweep
+            for j in range(nw):
+                dl = cr[j]
+                d2 = dl * dl
+                cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 / 720.0))
+                sd = dl * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)))
+                er = zc[j] * rc[j] - zs[j] * rs[j]
+                ei = zc[j] * rs[j] + zs[j] * rc[j]
+                zc[j] = er * cd - ei * sd
+                zs[j] = er * sd + ei * cd
+        else:
+            for j in range(nw):
+                cd, sd = math.cos(cr[j]), math.sin(cr[j])
+                er = zc[j] * rc[j] - zs[j] * rs[j]
+                ei = zc[j] * rs[j] + zs[j] * rc[j]
+                zc[j] = er * cd - ei * sd
+                zs[j] = er * sd + ei * cd
+    for j in range(nw):
+        cr[j] = a_re[j] * zc[j] - a_im[j] * zs[j]
+        ci[j] = a_re[j] * zs[j] + a_im[j] * zc[j]
+    track[0], track[1], track[2] = 1.0, x, y
+    P_re, P_im, Q_re, Q_im = pq[0], pq[1], pq[2], pq[3]
+    for d in range(6):
+        out1[d] = 0.0
+        out2[d] = 0.0
+        P_re[d] = P_im[d] = Q_re[d] = Q_im[d] = 0.0
+    for g in range(gbeta.size):
+        b = math.pi - ((math.pi - (gbeta[g] - psi)) % (2.0 * math.pi))
         neg = b < 0.0
         ab = abs(b)
         i0 = np.searchsorted(grid, ab) - 1
@@ -224,41 +271,53 @@ def _wave_loads(t, x, y, psi, beta, omega, k, cb, sb, a_re, a_im, grid, F_re, F_
             f = 0.0
         if f > 1.0:
             f = 1.0
-        if track[0] == 0.0:  # exact phase: the first step of a block and every ANCHOR steps
-            ph = omega[j] * t - k[j] * (x * cb[j] + y * sb[j])
-            c_, s_ = math.cos(ph), math.sin(ph)
-        else:  # last step's phasor turned by ω Δt (rc, rs) and by −k·Δr (docstring)
-            dl = -k[j] * ((x - track[1]) * cb[j] + (y - track[2]) * sb[j])
-            if abs(dl) < 1e-2:  # Taylor to the 7th order: 1e-2^8/8! < 3e-21
-                d2 = dl * dl
-                cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 / 720.0))
-                sd = dl * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)))
-            else:
-                cd, sd = math.cos(dl), math.sin(dl)
-            er = zc[j] * rc[j] - zs[j] * rs[j]
-            ei = zc[j] * rs[j] + zs[j] * rc[j]
-            c_ = er * cd - ei * sd
-            s_ = er * sd + ei * cd
-        zc[j], zs[j] = c_, s_
-        cr = a_re[j] * c_ - a_im[j] * s_
-        ci = a_re[j] * s_ + a_im[j] * c_
+        f0 = 1.0 - f
+        o, e = goff[g], goff[g + 1]
+        i1 = i0 + 1
         for d in range(6):
-            m = mirror[d] if neg else 1.0
-            fr = (F_re[i0, j, d] * (1.0 - f) + F_re[i0 + 1, j, d] * f) * m
-            fi = (F_im[i0, j, d] * (1.0 - f) + F_im[i0 + 1, j, d] * f) * m
-            out1[d] += cr * fr - ci * fi
+            m = mirror[d] if neg else 1.0  # the loads of the mirrored heading (±1)
+            s1 = 0.0
+            for j in range(o, e):
+                s1 += cr[j] * (F_re[i0, d, j] * f0 + F_re[i1, d, j] * f) - ci[j] * (
+                    F_im[i0, d, j] * f0 + F_im[i1, d, j] * f
+                )
+            out1[d] += m * s1
             if drift:
-                dj = (D[i0, j, d] * (1.0 - f) + D[i0 + 1, j, d] * f) * m
-                sq = math.sqrt(abs(dj))
-                sg = sq if dj > 0.0 else (-sq if dj < 0.0 else 0.0)
-                P_re[d] += cr * sq
-                P_im[d] += ci * sq
-                Q_re[d] += cr * sg
-                Q_im[d] += ci * sg
-    if drift:
+                pr = pi = qr = qi = 0.0
+                for j in range(o, e):
+                    dj = D[i0, d, j] * f0 + D[i1, d, j] * f
+                    sq = math.sqrt(abs(dj))
+                    sg = math.copysign(sq, dj)
+                    pr += cr[j] * sq
+                    pi += ci[j] * sq
+                    qr += cr[j] * sg
+                    qi += ci[j] * sg
+                P_re[d] += pr
+                P_im[d] += pi
+                Q_re[d] += m * qr
+                Q_im[d] += m * qi
+    if drift:  # Newman: the product of the two sums over every component
         for d in range(6):
             out2[d] = P_re[d] * Q_re[d] + P_im[d] * Q_im[d]
-    track[0], track[1], track[2] = 1.0, x, y
+
+
+def wave_inputs(waves):
+    """The wave table's arrays in the order of :func:`_wave_loads`: components sorted (stably) by
+    direction, the group headings and offsets, the tables as (heading, DOF, component)."""
+    order = np.argsort(waves.beta, kind="stable")
+    beta = waves.beta[order]
+    starts = np.concatenate(([0], np.nonzero(np.diff(beta))[0] + 1))
+    goff = np.append(starts, beta.size).astype(np.int64)
+
+    def table(T):
+        return np.ascontiguousarray(np.transpose(T[:, order, :], (0, 2, 1)))
+
+    return (np.ascontiguousarray(beta[starts]), goff, np.ascontiguousarray(waves.omega[order]),
+            np.ascontiguousarray(waves.k[order]), np.ascontiguousarray(waves.cb[order]),
+            np.ascontiguousarray(waves.sb[order]), np.ascontiguousarray(waves.a.real[order]),
+            np.ascontiguousarray(waves.a.imag[order]), np.ascontiguousarray(waves.grid),
+            table(waves.F.real), table(waves.F.imag),
+            table(np.asarray(waves.D, dtype=float)))  # fmt: skip
 
 
 # --------------------------------------------------------------------------- modal tank pieces
@@ -340,8 +399,8 @@ def _rowdot(w, x):
 @njit(cache=True, fastmath=True, error_model="numpy", nogil=True)
 def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb, Kc, Lc, Lu,
            x, u_n, tT, g_n, g_m, lf_n, lf_m, tw, prm, tau, tau_wf, env, rtol, max_iter,
-           wv_on, wv_beta, wv_omega, wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim,
-           wv_D, wv_drift, wv_mirror, wv_ramp,
+           wv_on, wv_beta, wv_goff, wv_omega, wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre,
+           wv_Fim, wv_D, wv_drift, wv_mirror, wv_ramp,
            comp_off, comp_nm, comp_tank, comp_S, lam, two_zw, Dd, W0t, W1t, Gq, Sa, Sx,
            Tb, MqA, MqX, PRe, PRq, eta, v, a, qc_last, bb, c1, field_every,
            row0, X, XD, XW, TT, TWV, IT, TL, PR, frows, FE, FQ, nfield, stats):  # fmt: skip
@@ -351,7 +410,9 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
     tank-axes wall loads TL and probe values PR; every ``field_every``-th output row also the
     modal states (FE, FQ; their global rows in ``frows``, ``nfield[0]`` of them).
     ``stats``: [iterations, max, unconverged, step at which the state stopped being finite (0:
-    never; the loop then returns at once)]."""
+    never; the loop then returns at once, and so does every later call)]."""
+    if stats[3] != 0:  # an earlier call left the numbers: nothing to march from
+        return
     n = Phi.shape[0]
     damped = np.any(two_zw != 0.0)
     ncomp = comp_off.size
@@ -376,6 +437,9 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
     lfp = np.empty(6)
     nw = wv_omega.size
     wzc, wzs = np.empty(nw), np.empty(nw)  # the components' phasors (_wave_loads)
+    wcr, wci = np.empty(nw), np.empty(nw)
+    wpq = np.empty((4, 6))
+    rhs = np.empty(6)
     wrc, wrs = np.cos(wv_omega * dt), np.sin(wv_omega * dt)
     wtrack = np.zeros(3)
     d = np.empty(12)
@@ -398,10 +462,10 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
             if r != 0.0:
                 if (m - m0) % ANCHOR == 0:
                     wtrack[0] = 0.0
-                _wave_loads((m + 1) * dt, lfp[0], lfp[1], lfp[5], wv_beta, wv_omega, wv_k,
-                            wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim, wv_D,
-                            wv_drift, wv_mirror, w1, w2, wzc, wzs, wrc, wrs,
-                            wtrack)  # fmt: skip
+                _wave_loads((m + 1) * dt, lfp[0], lfp[1], lfp[5], wv_beta, wv_goff, wv_omega,
+                            wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim, wv_D,
+                            wv_drift, wv_mirror, w1, w2, wzc, wzs, wrc, wrs, wtrack, wcr,
+                            wci, wpq)  # fmt: skip
             else:
                 wtrack[0] = 0.0
                 for i in range(6):
@@ -448,7 +512,8 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
                         for i in range(6):
                             t0t[c, t_, i] = t0n[c, t_, i]
                 if fb:
-                    rhs = np.zeros(6)
+                    for i in range(6):
+                        rhs[i] = 0.0
                     for t_ in range(ntank):  # τ0 = Σ_t T_b W0 η* … (body axes about CO)
                         for i in range(6):
                             s = 0.0
