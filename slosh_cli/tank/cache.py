@@ -231,16 +231,18 @@ def build_modal_cached(fe: FEModel, grid=None, ops=None, method: str = "trailing
     t0 = time.perf_counter()
     key = key_of(fe, grid, ops, method)
     ukey = None if unforced is None else _unforced_key(key, *unforced)
-    if ukey is not None:
-        mm = load(ukey, folder)
-        if mm is not None:
-            mm.timings.clear()
-            mm.timings.update(cache="hit", cache_load_s=time.perf_counter() - t0)
-            return mm
-    mm = load(key, folder)
-    if mm is not None:
+
+    def hit(mm):
         mm.timings.clear()
         mm.timings.update(cache="hit", cache_load_s=time.perf_counter() - t0)
+        return mm
+
+    mm = load(ukey, folder) if ukey is not None else None
+    if mm is not None:
+        return hit(mm)
+    mm = load(key, folder)
+    if mm is not None:
+        hit(mm)
     else:
         mm = build_modal(fe, grid, ops, method)
         t1 = time.perf_counter()

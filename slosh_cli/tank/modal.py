@@ -422,16 +422,18 @@ def excited_modes(mm: ModalModel, length: float, eta0=(), tol: float = PRUNE_TOL
     :func:`_scale` with the tank's size ``length`` [m]) and its column of every wall-load
     projection ("load") is as small; ``eta0``: the initial amplitudes (n_modes,) of each
     component that shares the model."""
+
+    def above(x):  # per mode: beyond tol of the largest
+        x = np.abs(np.asarray(x, dtype=float))
+        return x > tol * max(float(x.max(initial=0.0)), 1e-300)
+
     scale = _scale(length)
-    force = np.abs(mm.gamma * scale[None, :]).max(axis=1)
-    keep = mm.zero | (force > tol * max(float(force.max(initial=0.0)), 1e-300))
+    keep = mm.zero | above(np.abs(mm.gamma * scale[None, :]).max(axis=1))
     for key, P in mm.ops.items():
         if key == "load" or (isinstance(key, tuple) and key[0] == "load"):
-            load = np.abs(P.eta / scale[:, None]).max(axis=0)
-            keep |= load > tol * max(float(load.max(initial=0.0)), 1e-300)
+            keep |= above(np.abs(P.eta / scale[:, None]).max(axis=0))
     for e in eta0:
-        e = np.abs(np.asarray(e, dtype=float))
-        keep |= e > tol * max(float(e.max(initial=0.0)), 1e-300)
+        keep |= above(e)
     return np.nonzero(keep)[0]
 
 
@@ -442,6 +444,12 @@ def prune(mm: ModalModel, keep) -> ModalModel:
     if keep.size == mm.n_modes:
         return mm
     ops = {k: Projection(np.ascontiguousarray(P.eta[:, keep]), P.q) for k, P in mm.ops.items()}
+    return _on_modes(mm, keep, ops, unforced=mm.unforced + mm.n_modes - keep.size)
+
+
+def _on_modes(mm: ModalModel, keep: np.ndarray, ops: dict, **changes) -> ModalModel:
+    """``mm`` restricted to the modes ``keep`` with the projections ``ops`` (of :func:`prune` and
+    :func:`truncate`, which differ in them)."""
     return dataclasses.replace(
         mm,
         omega2=mm.omega2[keep],
@@ -449,7 +457,7 @@ def prune(mm: ModalModel, keep) -> ModalModel:
         gamma=mm.gamma[keep],
         zero=mm.zero[keep],
         ops=ops,
-        unforced=mm.unforced + mm.n_modes - keep.size,
+        **changes,
     )
 
 
@@ -492,14 +500,7 @@ def truncate(mm: ModalModel, keep) -> ModalModel:
     for key, P in mm.ops.items():
         R = P.eta[:, drop] @ static
         ops[key] = Projection(np.ascontiguousarray(P.eta[:, keep]), R if P.q is None else P.q + R)
-    return dataclasses.replace(
-        mm,
-        omega2=mm.omega2[keep],
-        phi=np.ascontiguousarray(mm.phi[:, keep]),
-        gamma=mm.gamma[keep],
-        zero=mm.zero[keep],
-        ops=ops,
-    )
+    return _on_modes(mm, keep, ops)
 
 
 def schur_complement(fe: FEModel, grid: np.ndarray | None = None, method: str = "trailing"):

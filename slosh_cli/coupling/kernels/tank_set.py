@@ -234,19 +234,19 @@ class TankSet:
                     k.consistent(col, S_a @ nu_dot[:, col] + S_x @ x[:, col])
 
     # ------------------------------------------------------------------ stepping
-    def initial_load(self, col: int) -> np.ndarray:
+    def _body_sum(self, load) -> np.ndarray:
+        """Σ over tanks and components of T_b ``load(component)`` (body axes about CO)."""
         out = np.zeros(6)
         for T_b, _, _, comps in self.parts:
             for k in comps:
-                out += T_b @ k.initial_load(col)
+                out += T_b @ load(k)
         return out
 
+    def initial_load(self, col: int) -> np.ndarray:
+        return self._body_sum(lambda k: k.initial_load(col))
+
     def predict(self, col: int) -> np.ndarray:
-        out = np.zeros(6)
-        for T_b, _, _, comps in self.parts:
-            for k in comps:
-                out += T_b @ k.predict(col)
-        return out
+        return self._body_sum(lambda k: k.predict(col))
 
     def correct(self, col: int, nu_dot: np.ndarray, x: np.ndarray) -> None:
         for _, S_a, S_x, comps in self.parts:
