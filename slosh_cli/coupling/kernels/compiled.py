@@ -202,14 +202,18 @@ ANCHOR = 64
 
 @njit(cache=True, fastmath=True, error_model="numpy")
 def _wave_loads(t, x, y, psi, gbeta, goff, omega, k, cb, sb, a_re, a_im, grid, F_re, F_im, D,
-                drift, mirror, out1, out2, zc, zs, rc, rs, track, cr, ci, pq):  # fmt: skip
+                ddofs, mirror, out1, out2, zc, zs, rc, rs, track, cr, ci, pq):  # fmt: skip
     """Per-step first-order and Newman drift loads (6,) each at the pose (x, y, ψ) and time t
     (:meth:`slosh_cli.vessel.wave_loads.WaveLoadTable.at`, the reference), into out1, out2.
 
     The components come grouped by direction (:func:`wave_inputs`): group g has the heading
     ``gbeta[g]`` and the components ``goff[g]`` … ``goff[g + 1]`` − 1, so the relative heading and
     its interpolation weights are found once per direction; the tables are (heading, DOF,
-    component), so the sums over a group's components run over contiguous memory (SIMD).
+    component), so the sums over a group's components run over contiguous slices (SIMD). The
+    first-order sum is taken at the two bracketing headings and then weighted (the same linear
+    interpolation, summed in another order); the drift sums run over ``ddofs`` only, the DOFs
+    whose drift coefficients are not all zero (surge, sway and yaw of a Newman table: the others
+    would add exact zeros); an empty ``ddofs``: no drift.
 
     The phasors e^{i(ω_j t − k_j·r)} of the components are kept in (zc, zs) from one step to the
     next: with ``track[0]`` = 0 they are evaluated (cos, sin), else last step's are turned by
@@ -274,36 +278,45 @@ def _wave_loads(t, x, y, psi, gbeta, goff, omega, k, cb, sb, a_re, a_im, grid, F
         f0 = 1.0 - f
         o, e = goff[g], goff[g + 1]
         i1 = i0 + 1
+        crg, cig = cr[o:e], ci[o:e]  # 1-D slices: the loops below vectorise
+        n = e - o
         for d in range(6):
             m = mirror[d] if neg else 1.0  # the loads of the mirrored heading (±1)
-            s1 = 0.0
-            for j in range(o, e):
-                s1 += cr[j] * (F_re[i0, d, j] * f0 + F_re[i1, d, j] * f) - ci[j] * (
-                    F_im[i0, d, j] * f0 + F_im[i1, d, j] * f
-                )
-            out1[d] += m * s1
-            if drift:
-                pr = pi = qr = qi = 0.0
-                for j in range(o, e):
-                    dj = D[i0, d, j] * f0 + D[i1, d, j] * f
-                    sq = math.sqrt(abs(dj))
-                    sg = math.copysign(sq, dj)
-                    pr += cr[j] * sq
-                    pi += ci[j] * sq
-                    qr += cr[j] * sg
-                    qi += ci[j] * sg
-                P_re[d] += pr
-                P_im[d] += pi
-                Q_re[d] += m * qr
-                Q_im[d] += m * qi
-    if drift:  # Newman: the product of the two sums over every component
-        for d in range(6):
-            out2[d] = P_re[d] * Q_re[d] + P_im[d] * Q_im[d]
+            ar0, ai0, ar1, ai1 = (
+                F_re[i0, d, o:e],
+                F_im[i0, d, o:e],
+                F_re[i1, d, o:e],
+                F_im[i1, d, o:e],
+            )
+            s0 = s1 = 0.0
+            for j in range(n):
+                s0 += crg[j] * ar0[j] - cig[j] * ai0[j]
+                s1 += crg[j] * ar1[j] - cig[j] * ai1[j]
+            out1[d] += m * (f0 * s0 + f * s1)
+        for d in ddofs:
+            m = mirror[d] if neg else 1.0
+            d0, d1 = D[i0, d, o:e], D[i1, d, o:e]
+            pr = pi = qr = qi = 0.0
+            for j in range(n):
+                dj = d0[j] * f0 + d1[j] * f
+                sq = math.sqrt(abs(dj))
+                sg = math.copysign(sq, dj)
+                pr += crg[j] * sq
+                pi += cig[j] * sq
+                qr += crg[j] * sg
+                qi += cig[j] * sg
+            P_re[d] += pr
+            P_im[d] += pi
+            Q_re[d] += m * qr
+            Q_im[d] += m * qi
+    for d in ddofs:  # Newman: the product of the two sums over every component
+        out2[d] = P_re[d] * Q_re[d] + P_im[d] * Q_im[d]
 
 
 def wave_inputs(waves):
     """The wave table's arrays in the order of :func:`_wave_loads`: components sorted (stably) by
-    direction, the group headings and offsets, the tables as (heading, DOF, component)."""
+    direction, the group headings and offsets, the tables as (heading, DOF, component), and the
+    DOFs of the drift sums (those with a coefficient ≠ 0; none when the table has no drift)."""
     order = np.argsort(waves.beta, kind="stable")
     beta = waves.beta[order]
     starts = np.concatenate(([0], np.nonzero(np.diff(beta))[0] + 1))
@@ -312,12 +325,15 @@ def wave_inputs(waves):
     def table(T):
         return np.ascontiguousarray(np.transpose(T[:, order, :], (0, 2, 1)))
 
+    D = table(np.asarray(waves.D, dtype=float))
+    ddofs = np.flatnonzero(np.any(D != 0.0, axis=(0, 2))) if waves.drift else []
+
     return (np.ascontiguousarray(beta[starts]), goff, np.ascontiguousarray(waves.omega[order]),
             np.ascontiguousarray(waves.k[order]), np.ascontiguousarray(waves.cb[order]),
             np.ascontiguousarray(waves.sb[order]), np.ascontiguousarray(waves.a.real[order]),
             np.ascontiguousarray(waves.a.imag[order]), np.ascontiguousarray(waves.grid),
-            table(waves.F.real), table(waves.F.imag),
-            table(np.asarray(waves.D, dtype=float)))  # fmt: skip
+            table(waves.F.real), table(waves.F.imag), D,
+            np.asarray(ddofs, dtype=np.int64))  # fmt: skip
 
 
 # --------------------------------------------------------------------------- modal tank pieces
@@ -400,7 +416,7 @@ def _rowdot(w, x):
 def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb, Kc, Lc, Lu,
            x, u_n, tT, g_n, g_m, lf_n, lf_m, tw, prm, tau, tau_wf, env, rtol, max_iter,
            wv_on, wv_beta, wv_goff, wv_omega, wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre,
-           wv_Fim, wv_D, wv_drift, wv_mirror, wv_ramp,
+           wv_Fim, wv_D, wv_ddofs, wv_mirror, wv_ramp,
            comp_off, comp_nm, comp_tank, comp_S, lam, two_zw, Dd, W0t, W1t, Gq, Sa, Sx,
            Tb, MqA, MqX, PRe, PRq, eta, v, a, qc_last, bb, c1, field_every,
            row0, X, XD, XW, TT, TWV, IT, TL, PR, frows, FE, FQ, nfield, stats):  # fmt: skip
@@ -464,7 +480,7 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
                     wtrack[0] = 0.0
                 _wave_loads((m + 1) * dt, lfp[0], lfp[1], lfp[5], wv_beta, wv_goff, wv_omega,
                             wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim, wv_D,
-                            wv_drift, wv_mirror, w1, w2, wzc, wzs, wrc, wrs, wtrack, wcr,
+                            wv_ddofs, wv_mirror, w1, w2, wzc, wzs, wrc, wrs, wtrack, wcr,
                             wci, wpq)  # fmt: skip
             else:
                 wtrack[0] = 0.0

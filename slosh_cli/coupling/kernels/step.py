@@ -592,13 +592,13 @@ def _compiled_step_inputs(kernel, state, n_steps, ncol, tau, tau_wf, env, waves)
     if waves is None:
         z = np.zeros(0)
         wv = (False, z, np.zeros(1, np.int64), z, z, z, z, z, z, np.zeros(2),
-              np.zeros((2, 6, 0)), np.zeros((2, 6, 0)), np.zeros((2, 6, 0)), False, np.ones(6),
-              np.zeros(n_steps + 1))  # fmt: skip
+              np.zeros((2, 6, 0)), np.zeros((2, 6, 0)), np.zeros((2, 6, 0)), np.zeros(0, np.int64),
+              np.ones(6), np.zeros(n_steps + 1))  # fmt: skip
     else:
         from slosh_cli.coupling.kernels.compiled import wave_inputs
         from slosh_cli.vessel.dynamics import MIRROR
 
-        wv = (True, *wave_inputs(waves), bool(waves.drift), MIRROR.copy(), waves.ramp)
+        wv = (True, *wave_inputs(waves), MIRROR.copy(), waves.ramp)
     return tabs, wv
 
 
