@@ -1,4 +1,5 @@
-"""On-disk cache of the condensed modal models (the tank set-up; docs/performance.md "Set-up").
+"""On-disk cache of the tank set-up: the assembled FE models and the condensed modal models
+(docs/performance.md "Set-up").
 
 The set-up of an incompressible tank — the trailing-block factorization, the dense generalized
 eigenproblem of the free surface and the projection of the output operators
@@ -19,13 +20,20 @@ A run keeps, beside the full model, the model without its unforced modes
 (:func:`slosh_cli.tank.modal.drop_unforced`; key: the full model's, the tank size and the initial
 free surfaces), which it reads back instead: a quarter of the bytes on the paper's tank.
 
+The assembled FE model itself (:func:`slosh_cli.fem.assembly.assemble_3d`, one harmonic of
+:func:`slosh_cli.fem.axisym.assemble_harmonic`: scikit-fem's isoparametric mapping of every cell,
+0.5–0.7 s on the paper's tank) is kept too (folder ``fe/``; :func:`assemble_cached`), keyed by
+the mesh (node coordinates, cells, the facets of the walls and of the free surface, the nodes on
+the axis), ρ, c, g, the harmonic, the source of the assembly modules and the scikit-fem version:
+a sweep over sea states then meshes each tank (milliseconds) and reads its matrices back.
+
 A hit gives the same arrays as the computation that stored them (bit for bit: the file holds
 the float64 arrays). Entries are ``<key>.npz`` files of plain arrays (no pickles), written to a
 temporary name and renamed, so parallel sweep workers may fill the cache at once.
 
 Location: ``$SLOSH_CACHE_DIR`` if set (``off``, ``0`` or an empty value: no cache), else
-``$XDG_CACHE_HOME/slosh`` or ``~/.cache/slosh``; the models are in its ``modal/`` folder. It can
-be deleted at any time.
+``$XDG_CACHE_HOME/slosh`` or ``~/.cache/slosh``; the models are in its ``modal/`` and ``fe/``
+folders. It can be deleted at any time.
 """
 
 from __future__ import annotations
@@ -116,10 +124,7 @@ def _pack(mm) -> dict:
         "rho": np.array(mm.rho),
         "g": np.array(mm.g),
         "harmonic": np.array(-1 if mm.harmonic is None else mm.harmonic),
-        "m_ss_data": mm.m_ss.data,
-        "m_ss_indices": mm.m_ss.indices,
-        "m_ss_indptr": mm.m_ss.indptr,
-        "m_ss_shape": np.array(mm.m_ss.shape),
+        **_csr_parts("m_ss", mm.m_ss),
         "ops_keys": np.array(
             json.dumps([list(k) if isinstance(k, tuple) else k for k in mm.ops])
         ),  # fmt: skip
@@ -142,9 +147,7 @@ def _unpack(z):
         q = z[f"op{i}_q"] if f"op{i}_q" in z.files else None
         ops[k] = Projection(z[f"op{i}_eta"], q)
     harmonic = int(z["harmonic"])
-    m_ss = sp.csr_matrix(
-        (z["m_ss_data"], z["m_ss_indices"], z["m_ss_indptr"]), shape=tuple(z["m_ss_shape"])
-    )
+    m_ss = _csr(z, "m_ss")
     timings = json.loads(str(z["timings"]))
     return ModalModel(
         n=int(z["n"]),
@@ -163,37 +166,114 @@ def _unpack(z):
     )
 
 
-def load(key: str, folder: Path | None = None):
-    """The cached model of ``key``, or None (no entry, an unreadable one, or no cache)."""
+def load(key: str, folder: Path | None = None, kind: str = "modal"):
+    """The cached model of ``key`` (``kind`` "modal": a ModalModel, "fe": an FEModel), or None
+    (no entry, an unreadable one, or no cache)."""
     folder = cache_dir() if folder is None else folder
     if folder is None:
         return None
-    path = folder / "modal" / f"{key}.npz"
+    path = folder / kind / f"{key}.npz"
     if not path.exists():
         return None
     try:
         with np.load(path, allow_pickle=False) as z:
-            return _unpack(z)
+            return _unpack(z) if kind == "modal" else _unpack_fe(z)
     except Exception:  # a truncated or foreign file: recompute (and overwrite)
         return None
 
 
-def store(key: str, mm, folder: Path | None = None) -> Path | None:
-    """Write ``mm`` under ``key`` (atomically); None when there is no cache or it cannot be
-    written (a read-only home is not an error: the run goes on without it)."""
+def store(key: str, mm, folder: Path | None = None, kind: str = "modal") -> Path | None:
+    """Write ``mm`` (of ``kind``, as in :func:`load`) under ``key`` (atomically); None when there
+    is no cache or it cannot be written (a read-only home is not an error: the run goes on
+    without it)."""
     folder = cache_dir() if folder is None else folder
     if folder is None:
         return None
-    dest = folder / "modal"
+    dest = folder / kind
     try:
         dest.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{key}.", suffix=".npz", dir=dest)
         with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **_pack(mm))
+            np.savez(fh, **(_pack(mm) if kind == "modal" else _pack_fe(mm)))
         os.replace(tmp, dest / f"{key}.npz")
     except OSError:
         return None
     return dest / f"{key}.npz"
+
+
+# --------------------------------------------------------------------------- assembled FE models
+def fe_key_of(tm, rho: float, sound_speed: float, g: float, harmonic: int | None) -> str:
+    """The cache key of the FE model of the tank mesh ``tm`` (:class:`slosh_cli.mesh.TankMesh`)
+    for ρ [kg/m³], c [m/s], g [m/s²] and the harmonic (None: 3D) (module docstring)."""
+    import skfem
+
+    import slosh_cli.fem.assembly as assembly
+    import slosh_cli.fem.axisym as axisym
+    import slosh_cli.fem.fe_model as fe_model
+
+    h = hashlib.blake2b(digest_size=20)
+    h.update(f"slosh-fe-{FORMAT}-{skfem.__version__}-{type(tm.mesh).__name__}".encode())
+    for mod in (assembly, axisym, fe_model):
+        h.update(Path(mod.__file__).read_bytes())
+    h.update(json.dumps([float(rho), str(float(sound_speed)), float(g), harmonic]).encode())
+    mesh = tm.mesh
+    _feed_array(h, np.asarray(mesh.p, dtype=float))
+    for a in (mesh.t, mesh.facets[:, tm.wall], mesh.facets[:, tm.free_surface], tm.axis_nodes):
+        _feed_array(h, np.asarray(a, dtype=np.int64))
+    return h.hexdigest()
+
+
+def _csr_parts(name: str, C) -> dict:
+    return {f"{name}_data": C.data, f"{name}_indices": C.indices, f"{name}_indptr": C.indptr,
+            f"{name}_shape": np.array(C.shape)}  # fmt: skip
+
+
+def _csr(z, name: str) -> sp.csr_matrix:
+    return sp.csr_matrix(
+        (z[f"{name}_data"], z[f"{name}_indices"], z[f"{name}_indptr"]),
+        shape=tuple(z[f"{name}_shape"]),
+    )
+
+
+def _pack_fe(fe: FEModel) -> dict:
+    out = {**_csr_parts("K", fe.K), **_csr_parts("M", fe.M)}
+    out.update(B=fe.B, L=fe.L, dofs=fe.dofs, fs=fe.fs, fs_xy=fe.fs_xy, fs_weights=fe.fs_weights,
+               scalars=np.array([fe.rho, fe.g, fe.sound_speed]),
+               harmonic=np.array(-1 if fe.harmonic is None else fe.harmonic))  # fmt: skip
+    return out
+
+
+def _unpack_fe(z) -> FEModel:
+    rho, g, c = (float(v) for v in z["scalars"])
+    harmonic = int(z["harmonic"])
+    return FEModel(K=_csr(z, "K"), M=_csr(z, "M"), B=z["B"], L=z["L"], dofs=z["dofs"],
+                   fs=z["fs"], fs_xy=z["fs_xy"], fs_weights=z["fs_weights"], rho=rho, g=g,
+                   sound_speed=c, harmonic=None if harmonic < 0 else harmonic)  # fmt: skip
+
+
+def assemble_cached(tm, rho: float, sound_speed: float, g: float,
+                    harmonic: int | None = None) -> FEModel:  # fmt: skip
+    """The FE model of the tank mesh ``tm``: :func:`slosh_cli.fem.assembly.assemble_3d` (3D,
+    ``harmonic`` None) or :func:`slosh_cli.fem.axisym.assemble_harmonic` (the harmonic m of a
+    meridian mesh), through the cache (module docstring): the stored matrices when the key is
+    there, else assembled and stored."""
+    folder = cache_dir()
+    key = None if folder is None else fe_key_of(tm, rho, sound_speed, g, harmonic)
+    if key is not None:
+        fe = load(key, folder, "fe")
+        if fe is not None:
+            return fe
+    if harmonic is None:
+        from slosh_cli.fem.assembly import assemble_3d
+
+        fe = assemble_3d(tm, rho, sound_speed, g)
+    else:
+        from slosh_cli.fem.axisym import assemble_harmonic
+
+        fe = assemble_harmonic(tm, harmonic, rho, sound_speed, g)
+    if key is not None:
+        store(key, fe, folder, "fe")
+    return fe
 
 
 def _unforced_key(key: str, length: float, p_fs0s) -> str:

@@ -413,8 +413,9 @@ def wall_probe_operators(model: TankModel, xyz: np.ndarray, comps=None) -> list:
             f"{dist[i]:.3g} m from the wetted walls and bottom of the tank (tank axes; "
             f"tolerance {WALL_PROBE_TOL * size[i]:.3g} m); bad probes: {bad.tolist()}"
         )
-    basis = skfem.Basis(mesh, elem, intorder=2)
     cells = mesh.f2t[0, facet]
+    # the basis on the probes' cells only (the mapping of every cell costs 0.2 s on a large mesh)
+    basis = skfem.Basis(mesh, elem, intorder=2, elements=np.unique(cells), disable_doflocs=True)
     X = basis.mapping.invF(near.T[:, :, None], tind=cells)
     X = np.clip(X, 0.0, 1.0)
     phis = np.array(
@@ -424,7 +425,7 @@ def wall_probe_operators(model: TankModel, xyz: np.ndarray, comps=None) -> list:
         ]
     ).reshape(basis.Nbfun, n)
     rows = np.tile(np.arange(n), basis.Nbfun)
-    cols = basis.element_dofs[:, cells].ravel()
+    cols = basis.dofs.element_dofs[:, cells].ravel()  # global cell numbers
     W = sp.csr_matrix((phis.ravel(), (rows, cols)), shape=(n, basis.N))
     out = []
     for c in comps:

@@ -6,10 +6,10 @@ from dataclasses import dataclass, field
 
 from slosh_cli import G
 from slosh_cli.errors import SloshInputError
-from slosh_cli.fem.assembly import assemble_3d
 from slosh_cli.fem.fe_model import FEModel
 from slosh_cli.geometry import LiquidProperties, Shape, shape_of
 from slosh_cli.mesh import DEFAULT_MODES, TankMesh, mesh_tank
+from slosh_cli.tank.cache import assemble_cached
 
 
 @dataclass(frozen=True)
@@ -45,18 +45,17 @@ def build_tank(
     ``harmonics``: the Fourier harmonics to assemble for a tank of revolution (0 and 1 carry all
     rigid-body forcing; higher ones only matter for natural modes). ``modes``: the mode count the
     default mesh resolves (:func:`slosh_cli.mesh.plan.plan_mesh`; at least 10). A mesh above
-    ``tank.mesh.max_nodes`` is refused before it is allocated (``SloshInputError``).
+    ``tank.mesh.max_nodes`` is refused before it is allocated (``SloshInputError``). The FE
+    models come through the set-up cache (:func:`slosh_cli.tank.cache.assemble_cached`).
     """
     shape = shape_of(tank.geometry)
     tm = mesh_tank(shape, tank.fill, spec=tank.mesh, modes=modes, max_nodes=tank.mesh.max_nodes)
     rho, c = tank.liquid.density, tank.liquid.sound_speed
     try:
         if shape.kind == "prismatic":
-            fe = {None: assemble_3d(tm, rho, c, g)}
+            fe = {None: assemble_cached(tm, rho, c, g)}
         else:
-            from slosh_cli.fem.axisym import assemble_harmonic
-
-            fe = {m: assemble_harmonic(tm, m, rho, c, g) for m in harmonics}
+            fe = {m: assemble_cached(tm, rho, c, g, m) for m in harmonics}
     except Exception as exc:  # scikit-fem's facet mapping: one Newton tolerance for all facets
         if "Newton iteration" not in str(exc):
             raise

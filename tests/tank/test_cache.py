@@ -1,6 +1,6 @@
-"""The on-disk cache of the condensed modal models (slosh_cli.tank.cache): a hit is the computed
-model bit for bit, the key follows everything the model is computed from, and a broken or
-unwritable cache never stops a run."""
+"""The on-disk cache of the tank set-up (slosh_cli.tank.cache), the condensed modal models and the
+assembled FE models: a hit is the computed model bit for bit, the key follows everything the model
+is computed from, and a broken or unwritable cache never stops a run."""
 
 from __future__ import annotations
 
@@ -123,3 +123,85 @@ def test_the_model_without_its_unforced_modes_is_an_entry_of_its_own(folder):
     third = cache.build_modal_cached(fe, grid, ops, unforced=(1.0, [p0]))
     assert third.n_modes > first.n_modes
     assert len(list((folder / "modal").glob("*.npz"))) == 3
+
+
+# --------------------------------------------------------------------------- assembled FE models
+RECT = dict(type="rectangular", length=LX, width=W, height=1.0)
+CYL = dict(type="cylinder", radius=0.5, height=1.0)
+
+
+def _mesh(monkeypatch, geometry=RECT, fill=0.5):
+    """The tank mesh (built with the cache off: nothing stored)."""
+    monkeypatch.setenv("SLOSH_CACHE_DIR", "off")
+    return tank(geometry, fill, W / 10).mesh
+
+
+def _same_fe(a, b):
+    for f in ("B", "L", "dofs", "fs", "fs_xy", "fs_weights"):
+        assert np.array_equal(getattr(a, f), getattr(b, f)), f
+    for f in ("K", "M"):
+        A, B = getattr(a, f), getattr(b, f)
+        assert A.shape == B.shape and (A != B).nnz == 0, f
+    assert (a.rho, a.g, a.sound_speed, a.harmonic) == (b.rho, b.g, b.sound_speed, b.harmonic)
+
+
+@pytest.mark.parametrize(("geometry", "harmonic"), [(RECT, None), (CYL, 0), (CYL, 1)],
+                         ids=["3d", "m0", "m1"])  # fmt: skip
+def test_an_fe_hit_is_the_assembled_model_bit_for_bit(tmp_path, monkeypatch, geometry, harmonic):
+    """Miss (one entry in fe/), then hit: the stored model equals a fresh assembly exactly — 3D and
+    both harmonics of a tank of revolution, incompressible and compressible."""
+    import slosh_cli.fem.assembly as assembly
+    import slosh_cli.fem.axisym as axisym
+    from slosh_cli.fem.assembly import assemble_3d
+    from slosh_cli.fem.axisym import assemble_harmonic
+
+    tm = _mesh(monkeypatch, geometry)
+    monkeypatch.setenv("SLOSH_CACHE_DIR", str(tmp_path))
+    refs = {}
+    for c in (float("inf"), 1400.0):
+        refs[c] = (assemble_3d(tm, 900.0, c, 9.81) if harmonic is None
+                   else assemble_harmonic(tm, harmonic, 900.0, c, 9.81))  # fmt: skip
+        _same_fe(cache.assemble_cached(tm, 900.0, c, 9.81, harmonic), refs[c])
+    assert len(list((tmp_path / "fe").glob("*.npz"))) == 2  # one per sound speed
+
+    def refuse(*args):
+        raise AssertionError("assembled again: not a hit")
+
+    monkeypatch.setattr(assembly, "assemble_3d", refuse)
+    monkeypatch.setattr(axisym, "assemble_harmonic", refuse)
+    for c, ref in refs.items():
+        _same_fe(cache.assemble_cached(tm, 900.0, c, 9.81, harmonic), ref)
+
+
+def test_the_fe_key_follows_mesh_liquid_gravity_and_harmonic(monkeypatch):
+    """Another fill (mesh), density, sound speed, g or harmonic gives another key; the same mesh
+    built again, the same key; a moved node, another key."""
+    tm = _mesh(monkeypatch)
+    k = cache.fe_key_of(tm, 900.0, float("inf"), 9.81, None)
+    assert cache.fe_key_of(_mesh(monkeypatch), 900.0, float("inf"), 9.81, None) == k
+    assert cache.fe_key_of(_mesh(monkeypatch, fill=0.4), 900.0, float("inf"), 9.81, None) != k
+    assert cache.fe_key_of(tm, 901.0, float("inf"), 9.81, None) != k
+    assert cache.fe_key_of(tm, 900.0, 1400.0, 9.81, None) != k
+    assert cache.fe_key_of(tm, 900.0, float("inf"), 9.80, None) != k
+    cyl = _mesh(monkeypatch, CYL)
+    assert cache.fe_key_of(cyl, 900.0, float("inf"), 9.81, 0) != cache.fe_key_of(
+        cyl, 900.0, float("inf"), 9.81, 1
+    )
+    tm.mesh.p[2, 0] += 1e-9
+    try:
+        assert cache.fe_key_of(tm, 900.0, float("inf"), 9.81, None) != k
+    finally:
+        tm.mesh.p[2, 0] -= 1e-9
+
+
+def test_a_corrupt_fe_entry_is_reassembled_and_replaced(tmp_path, monkeypatch):
+    from slosh_cli.fem.assembly import assemble_3d
+
+    tm = _mesh(monkeypatch)
+    monkeypatch.setenv("SLOSH_CACHE_DIR", str(tmp_path))
+    cache.assemble_cached(tm, 900.0, float("inf"), 9.81)
+    (entry,) = (tmp_path / "fe").glob("*.npz")
+    entry.write_bytes(b"not a zip file")
+    _same_fe(cache.assemble_cached(tm, 900.0, float("inf"), 9.81),
+             assemble_3d(tm, 900.0, float("inf"), 9.81))  # fmt: skip
+    assert cache.load(entry.stem, tmp_path, "fe") is not None  # replaced by a readable entry
