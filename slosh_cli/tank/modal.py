@@ -461,14 +461,39 @@ def _on_modes(mm: ModalModel, keep: np.ndarray, ops: dict, **changes) -> ModalMo
     )
 
 
+def sparsify(mm: ModalModel, length: float, tol: float = PRUNE_TOL) -> ModalModel:
+    """The model with the round-off entries of Γ and of the wall-load projections set to exact
+    zeros: the entry-by-entry form of :func:`excited_modes`. The symmetry that leaves a mode
+    unforced by some rigid accelerations also zeroes its modal force from them: a mode odd in both
+    x and y is forced by yaw alone, one odd in x and uniform in y by surge and pitch alone
+    (Faltinsen & Timokha 2009, §5.4), and heave forces none; the same holds for the load the
+    mode puts on the walls (its C_η is ∝ Γᵀ). These entries come out of the eigensolver as
+    round-off (< 1e-12 of the largest); Γ_kj with |Γ_kj| L_j ≤ ``tol`` · max |Γ L| (L_j:
+    :func:`_scale`) and C_η,ik with |C_η,ik| / L_i ≤ ``tol`` · max |C_η / L| become 0, which
+    changes no result beyond round-off and lets the compiled step skip them
+    (:mod:`slosh_cli.coupling.kernels.compiled`)."""
+    scale = _scale(length)
+
+    def cut(x, w):  # x with the entries of |x · w| beyond tol of the largest kept
+        big = np.abs(x * w)
+        return np.where(big > tol * max(float(big.max(initial=0.0)), 1e-300), x, 0.0)
+
+    ops = {}
+    for key, P in mm.ops.items():
+        if key == "load" or (isinstance(key, tuple) and key[0] == "load"):
+            P = Projection(cut(P.eta, 1.0 / scale[:, None]), P.q)
+        ops[key] = P
+    return dataclasses.replace(mm, gamma=cut(mm.gamma, scale[None, :]), ops=ops)
+
+
 def drop_unforced(mm: ModalModel, length: float, p_fs0s=()) -> ModalModel:
     """The model without the modes no rigid motion forces and no initial free surface ``p_fs0s``
     (free-surface pressures [Pa], ``fs`` order, of the components sharing the model) sets
-    moving: :func:`concentrate`, :func:`excited_modes`, :func:`prune`. ``length`` [m]: the
-    tank's size."""
+    moving, and without the round-off of the others' forces: :func:`concentrate`,
+    :func:`excited_modes`, :func:`prune`, :func:`sparsify`. ``length`` [m]: the tank's size."""
     mm = concentrate(mm, length)
     eta0 = [mm.amplitudes(p) for p in p_fs0s if p is not None]
-    return prune(mm, excited_modes(mm, length, eta0))
+    return sparsify(prune(mm, excited_modes(mm, length, eta0)), length)
 
 
 def truncate(mm: ModalModel, keep) -> ModalModel:

@@ -199,6 +199,46 @@ def test_unforced_modes_are_the_ones_linear_theory_leaves_at_rest(box):
     assert md.drop_unforced(mm, 1.0, [p0]).n_modes == reduced.n_modes + 1
 
 
+def test_sparsify_zeroes_the_forces_symmetry_forbids_and_only_those(box):
+    """Entry by entry, the same symmetry classes (Faltinsen & Timokha 2009, §5.4): of the modes
+    kept, those odd in x and y are forced by yaw (α_z) alone and load the walls in yaw alone;
+    those odd in x and even in y by surge and pitch (a_x, α_y) alone, those even in x and odd in y
+    by sway and roll (a_y, α_x) alone; heave forces none. :func:`sparsify` makes exactly these
+    zeros exact (the entries it cut were below 1e-12 of the largest) and keeps every other entry
+    as it was; the model's static response changes by round-off only."""
+    fe = box.fe[None]
+    post = rsp.postprocessor(box)
+    full = md.build_modal(fe, box.mesh.grid[fe.dofs], {"load": post.load_ops[0]})
+    mm = md.prune(md.concentrate(full, 1.0), md.excited_modes(md.concentrate(full, 1.0), 1.0))
+    sp_ = md.sparsify(mm, 1.0)
+    par = _parity(fe, mm.phi)
+    allowed = {(-1, -1): [5], (-1, 1): [0, 4], (1, -1): [1, 3]}
+    G, C = sp_.gamma, sp_.ops["load"].eta
+    assert not np.any(G[:, 2]), "heave forces no mode"
+    seen = set()
+    for k in np.nonzero(~mm.zero)[0]:
+        cls = (int(par[0, k]), int(par[1, k]))
+        cols = allowed[cls]
+        seen.add(cls)
+        assert set(np.flatnonzero(G[k])) <= set(cols), (k, cls, G[k])
+        assert np.flatnonzero(G[k]).size > 0
+        assert set(np.flatnonzero(C[:, k])) <= set(cols), (k, cls, C[:, k])
+    assert seen == set(allowed)
+    cut_g = (G == 0) & (mm.gamma != 0)
+    assert np.abs(mm.gamma[cut_g]).max() < 1e-12 * np.abs(mm.gamma).max()
+    assert np.array_equal(G[~cut_g], mm.gamma[~cut_g])
+    cut_c = (C == 0) & (mm.ops["load"].eta != 0)
+    assert np.abs(mm.ops["load"].eta[cut_c]).max() < 1e-12 * np.abs(mm.ops["load"].eta).max()
+    assert np.array_equal(C[~cut_c], mm.ops["load"].eta[~cut_c])
+
+    def static(model):
+        return np.array([model.phi @ model.static_amplitudes(q) for q in np.eye(6)])
+
+    ref = static(mm)
+    assert np.abs(static(sp_) - ref).max() <= 1e-11 * np.abs(ref).max()
+    assert not md.drop_unforced(full, 1.0).gamma[:, 2].any()  # the pipeline sparsifies
+
+
 def test_double_modes_of_a_square_tank_are_rotated_onto_their_force():
     """Square tank: the modes (m, n) and (n, m) share a frequency. For m, n odd yaw forces one
     combination only (the one symmetric under x ↔ y; the other is odd under the swap, as yaw's

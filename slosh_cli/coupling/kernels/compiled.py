@@ -404,6 +404,89 @@ def _correct_predict(ec, vc, ac, esc, vsc, Gq, q, Dd, lam, two_zw, o, e, bb, hal
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
+def _advance(esc, vsc, ec, keep_eta, Gq, W0t, q, Dd, lam, o, e, ng, ga, gb, nw, wa, wb, bb, dt,
+             out6):  # fmt: skip
+    """One undamped step of the modes o … e − 1, which share their pattern of nonzero modal
+    forces (``ng`` ≤ 2 rows ``ga``, ``gb`` of Γ S_c) and predictor loads (``nw`` ≤ 2 rows ``wa``,
+    ``wb`` of W0; ``nw`` = 0: the six rows, for any other pattern): the arithmetic of
+    :func:`_correct_predict` on the predictors alone, η̈ = D (Γ q − λ η*),
+    η*' = η* + Δt η̇* + Δt² η̈, η̇*' = η̇* + Δt η̈ (the Newmark weights β + ½ + (½ − β) sum to 1),
+    the next step's loads W0 η*' added to ``out6``; η = η* + βΔt² η̈ stored only with
+    ``keep_eta`` (the total column: probes and fields). η̇ and η̈ are not stored — the last step
+    of a call takes :func:`_correct_predict`, so the states a call leaves are complete. Of the
+    paper's tank, 420 of the 473 modes are forced by yaw alone and load the walls in yaw alone
+    (:func:`slosh_cli.tank.modal.sparsify`): 6 loads per mode instead of 17."""
+    if nw == 0:  # any pattern: every row
+        _advance_all(esc, vsc, ec, keep_eta, Gq, W0t, q, Dd, lam, o, e, bb, dt, out6)
+        return
+    ES, VS, E = esc[o:e], vsc[o:e], ec[o:e]
+    D, L = Dd[o:e], lam[o:e]
+    g0, g1 = Gq[ga, o:e], Gq[gb, o:e]
+    w0, w1 = W0t[wa, o:e], W0t[wb, o:e]
+    q0 = q[ga] if ng > 0 else 0.0
+    q1 = q[gb] if ng > 1 else 0.0  # a single row: g1 is g0 times 0
+    dt2 = dt * dt
+    s0 = s1 = 0.0
+    n = e - o
+    if keep_eta:
+        for kk in range(n):
+            es, vs = ES[kk], VS[kk]
+            a1 = D[kk] * (g0[kk] * q0 + g1[kk] * q1 - L[kk] * es)
+            E[kk] = es + bb * a1
+            esn = es + dt * vs + dt2 * a1
+            ES[kk] = esn
+            VS[kk] = vs + dt * a1
+            s0 += w0[kk] * esn
+            s1 += w1[kk] * esn
+    else:
+        for kk in range(n):
+            es, vs = ES[kk], VS[kk]
+            a1 = D[kk] * (g0[kk] * q0 + g1[kk] * q1 - L[kk] * es)
+            esn = es + dt * vs + dt2 * a1
+            ES[kk] = esn
+            VS[kk] = vs + dt * a1
+            s0 += w0[kk] * esn
+            s1 += w1[kk] * esn
+    out6[wa] += s0
+    if nw > 1:
+        out6[wb] += s1
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def _advance_all(esc, vsc, ec, keep_eta, Gq, W0t, q, Dd, lam, o, e, bb, dt, out6):
+    """:func:`_advance` with all six rows of Γ S_c and W0."""
+    ES, VS, E = esc[o:e], vsc[o:e], ec[o:e]
+    D, L = Dd[o:e], lam[o:e]
+    g0, g1, g2, g3, g4, g5 = Gq[0, o:e], Gq[1, o:e], Gq[2, o:e], Gq[3, o:e], Gq[4, o:e], Gq[5, o:e]
+    w0, w1, w2 = W0t[0, o:e], W0t[1, o:e], W0t[2, o:e]
+    w3, w4, w5 = W0t[3, o:e], W0t[4, o:e], W0t[5, o:e]
+    q0, q1, q2, q3, q4, q5 = q[0], q[1], q[2], q[3], q[4], q[5]
+    dt2 = dt * dt
+    s0 = s1 = s2 = s3 = s4 = s5 = 0.0
+    for kk in range(e - o):
+        es, vs = ES[kk], VS[kk]
+        f = g0[kk] * q0 + g1[kk] * q1 + g2[kk] * q2 + g3[kk] * q3 + g4[kk] * q4 + g5[kk] * q5
+        a1 = D[kk] * (f - L[kk] * es)
+        if keep_eta:
+            E[kk] = es + bb * a1
+        esn = es + dt * vs + dt2 * a1
+        ES[kk] = esn
+        VS[kk] = vs + dt * a1
+        s0 += w0[kk] * esn
+        s1 += w1[kk] * esn
+        s2 += w2[kk] * esn
+        s3 += w3[kk] * esn
+        s4 += w4[kk] * esn
+        s5 += w5[kk] * esn
+    out6[0] += s0
+    out6[1] += s1
+    out6[2] += s2
+    out6[3] += s3
+    out6[4] += s4
+    out6[5] += s5
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _rowdot(w, x):
     s = 0.0
     for kk in range(x.size):
@@ -417,7 +500,8 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
            x, u_n, tT, g_n, g_m, lf_n, lf_m, tw, prm, tau, tau_wf, env, rtol, max_iter,
            wv_on, wv_beta, wv_goff, wv_omega, wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre,
            wv_Fim, wv_D, wv_ddofs, wv_mirror, wv_ramp,
-           comp_off, comp_nm, comp_tank, comp_S, lam, two_zw, Dd, W0t, W1t, Gq, Sa, Sx,
+           comp_off, comp_nm, comp_tank, comp_S, comp_cls, cls_off, cls_n, cls_g, cls_ng, cls_w,
+           cls_nw, lam, two_zw, Dd, W0t, W1t, Gq, Sa, Sx,
            Tb, MqA, MqX, PRe, PRq, eta, v, a, qc_last, bb, c1, field_every,
            row0, X, XD, XW, TT, TWV, IT, TL, PR, frows, FE, FQ, nfield, stats):  # fmt: skip
     """Steps m0 … m1 − 1 (from t_m0) of the kernel (module docstring). States are updated in
@@ -425,6 +509,11 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
     ``(m + 1) // output_every − row0`` of the output arrays: the vessel rows, the tanks'
     tank-axes wall loads TL and probe values PR; every ``field_every``-th output row also the
     modal states (FE, FQ; their global rows in ``frows``, ``nfield[0]`` of them).
+    The modes of component cc form the classes ``comp_cls[cc]`` … ``comp_cls[cc + 1]`` − 1 of one
+    pattern of nonzero rows each: class k holds the modes ``cls_off[k]`` … + ``cls_n[k]`` − 1,
+    forced by the ``cls_ng[k]`` rows ``cls_g[k]`` of Gq and loading the ``cls_nw[k]`` rows
+    ``cls_w[k]`` of W0t (at most two each; ``cls_nw[k]`` = 0: all six rows;
+    :meth:`slosh_cli.coupling.kernels.tank_set.TankSet.pack`).
     ``stats``: [iterations, max, unconverged, step at which the state stopped being finite (0:
     never; the loop then returns at once, and so does every later call)]."""
     if stats[3] != 0:  # an earlier call left the numbers: nothing to march from
@@ -644,9 +733,17 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
                             qc[i] = s
                             qc_last[cc, i, c] = s
                         o = comp_off[cc]
-                        _correct_predict(eta[c], v[c], a[c], es[c], vs[c], Gq, qt, Dd, lam,
-                                         two_zw, o, o + comp_nm[cc], bb, half, dt, c1, W0t, W1t,
-                                         damped, t0n[c, t_])  # fmt: skip
+                        if damped or m == m1 - 1:  # the complete states (_advance)
+                            _correct_predict(eta[c], v[c], a[c], es[c], vs[c], Gq, qt, Dd, lam,
+                                             two_zw, o, o + comp_nm[cc], bb, half, dt, c1, W0t,
+                                             W1t, damped, t0n[c, t_])  # fmt: skip
+                        else:  # mode by mode class: only the nonzero rows of Γ S_c and W0
+                            for k in range(comp_cls[cc], comp_cls[cc + 1]):
+                                ko = cls_off[k]
+                                _advance(es[c], vs[c], eta[c], c == 0, Gq, W0t, qt, Dd, lam, ko,
+                                         ko + cls_n[k], cls_ng[k], cls_g[k, 0], cls_g[k, 1],
+                                         cls_nw[k], cls_w[k, 0], cls_w[k, 1], bb, dt,
+                                         t0n[c, t_])  # fmt: skip
         # ---- a run that has left the numbers: stop, the caller reports it
         finite = True
         for i in range(12):

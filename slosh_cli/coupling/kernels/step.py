@@ -255,7 +255,11 @@ class Kernel:
         if pk is None:
             z = np.zeros(0)
             pk = {"comp_off": np.zeros(0, np.int64), "comp_nm": np.zeros(0, np.int64),
-                  "comp_tank": np.zeros(0, np.int64), "comp_S": np.zeros((0, 6, 6)), "lam": z,
+                  "comp_tank": np.zeros(0, np.int64), "comp_S": np.zeros((0, 6, 6)),
+                  "comp_cls": np.zeros(1, np.int64), "cls_off": np.zeros(0, np.int64),
+                  "cls_n": np.zeros(0, np.int64), "cls_g": np.zeros((0, 2), np.int64),
+                  "cls_ng": np.zeros(0, np.int64), "cls_w": np.zeros((0, 2), np.int64),
+                  "cls_nw": np.zeros(0, np.int64), "lam": z,
                   "two_zw": z, "Dd": z, "W0t": np.zeros((6, 0)), "W1t": np.zeros((6, 0)),
                   "Gq": np.zeros((6, 0)), "Sa": np.zeros((0, 6, 6)),
                   "Sx": np.zeros((0, 6, self.n)), "Tb": np.zeros((0, 6, 6)),
@@ -331,6 +335,8 @@ class Kernel:
                             st["u_n"], st["tT"], st["g_n"], st["g_m"], st["lf_n"], st["lf_m"],
                             st["tw"], prm, *tabs, self.rtol, self.max_iter, *wv,
                             pk["comp_off"], pk["comp_nm"], pk["comp_tank"], pk["comp_S"],
+                            pk["comp_cls"], pk["cls_off"], pk["cls_n"], pk["cls_g"],
+                            pk["cls_ng"], pk["cls_w"], pk["cls_nw"],
                             pk["lam"], pk["two_zw"], pk["Dd"], pk["W0t"], pk["W1t"], pk["Gq"],
                             pk["Sa"], pk["Sx"], pk["Tb"], pk["MqA"], pk["MqX"], pk["PRe"],
                             pk["PRq"], pk["eta"], pk["v"], pk["a"], pk["qc_last"], BETA * dt * dt,

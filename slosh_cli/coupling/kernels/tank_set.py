@@ -328,8 +328,14 @@ class TankSet:
         (tank axes, 6 × modes), the modal forces per tank acceleration (Γ S_c)ᵀ (6 × modes), the
         load sensitivities of each tank (tank axes: M_q S_a, M_q S_x), its load map T_b, its
         motion maps, the probe rows (per probe: a row over all modes and 6 values per
-        component), and the states (η, η̇, η̈: ncol × modes)."""
+        component), and the states (η, η̇, η̈: ncol × modes).
+
+        The modes of each component are reordered into classes of one pattern of nonzero rows
+        of (Γ S_c)ᵀ and W0 (:func:`mode_classes`; the compiled step skips the zero rows), and
+        put back in their order by :meth:`unpack` and :meth:`put_block`."""
         off, nm, tank, S, lam, tz, D, W0, W1, Gq, eta, v, a = ([] for _ in range(13))
+        cls_comp, cls_off, cls_n, cls_g, cls_w = [0], [], [], [], []
+        self._perm = []
         Sa, Sx, Tb, MqA, MqX = [], [], [], [], []
         pr_e, pr_q, pr_tank = [], [], []
         Mtot = sum(k.mm.n_modes for *_, comps in self.parts for k in comps)
@@ -347,25 +353,34 @@ class TankSet:
             Pq = np.zeros((npr, C, 6))
             for ci, k in enumerate(comps):
                 n = k.mm.n_modes
+                G_c = k.mm.gamma @ k.S_c
+                perm, classes = mode_classes(G_c.T, k.W0)
+                self._perm.append(perm)
+                for start, size, gi, wi in classes:
+                    cls_off.append(o + start)
+                    cls_n.append(size)
+                    cls_g.append(gi)
+                    cls_w.append(wi)
+                cls_comp.append(len(cls_off))
                 off.append(o)
                 nm.append(n)
                 tank.append(ti)
                 S.append(k.S_c)
-                lam.append(k.lam)
-                tz.append(k.two_zw)
-                D.append(k.D)
-                W0.append(k.W0)
-                W1.append(k.W1)
-                Gq.append(k.mm.gamma @ k.S_c)
-                eta.append(k.eta)
-                v.append(k.v)
-                a.append(k.a)
+                lam.append(k.lam[perm])
+                tz.append(k.two_zw[perm])
+                D.append(k.D[perm])
+                W0.append(k.W0[:, perm])
+                W1.append(k.W1[:, perm])
+                Gq.append(G_c[perm])
+                eta.append(k.eta[perm])
+                v.append(k.v[perm])
+                a.append(k.a[perm])
                 P = r.projections[ci]
                 for j, name in enumerate(("probe", "wprobe")):
                     rows = P[name]
                     sl = slice(0, len(r.post.probe_xy)) if j == 0 else slice(
                         len(r.post.probe_xy), npr)  # fmt: skip
-                    Pe[sl, o : o + n] = rows.eta
+                    Pe[sl, o : o + n] = rows.eta[:, perm]
                     if rows.q is not None:
                         Pq[sl, ci_glob] = rows.q
                 o += n
@@ -379,6 +394,12 @@ class TankSet:
             "comp_off": np.array(off, np.int64), "comp_nm": np.array(nm, np.int64),
             "comp_tank": np.array(tank, np.int64),
             "comp_S": np.array(S).reshape(-1, 6, 6),
+            "comp_cls": np.array(cls_comp, np.int64), "cls_off": np.array(cls_off, np.int64),
+            "cls_n": np.array(cls_n, np.int64),
+            "cls_g": _pairs(cls_g), "cls_ng": np.array([len(x) for x in cls_g], np.int64),
+            "cls_w": _pairs(cls_w),
+            "cls_nw": np.array([len(w) if len(g) <= 2 and 0 < len(w) <= 2 else 0
+                                for g, w in zip(cls_g, cls_w, strict=True)], np.int64),
             "lam": cat(lam) if lam else np.zeros(0), "two_zw": cat(tz) if tz else np.zeros(0),
             "Dd": cat(D) if D else np.zeros(0),
             "W0t": np.ascontiguousarray(cat(W0, axis=1)) if W0 else np.zeros((6, 0)),
@@ -409,20 +430,54 @@ class TankSet:
             p0 += npr
             for ci, k in enumerate(comps):
                 n = k.mm.n_modes
+                back = np.argsort(self._perm[ci_glob])  # the modes in their order
                 for j in range(len(frows)):
-                    buf["field"][ci].append((FE[j, o : o + n], FQ[j, ci_glob]))
+                    buf["field"][ci].append((FE[j, o : o + n][back], FQ[j, ci_glob]))
                 o += n
                 ci_glob += 1
             buf["field_rows"].extend(int(f) for f in frows)
 
     def unpack(self, pk: dict) -> None:
         """Copy the states of the compiled loop (:meth:`pack`) back into the components."""
-        o = 0
+        o, ci_glob = 0, 0
         for *_, comps in self.parts:
             for k in comps:
                 n = k.mm.n_modes
-                k.eta, k.v, k.a = (pk[nm][:, o : o + n].T.copy() for nm in ("eta", "v", "a"))
+                back = np.argsort(self._perm[ci_glob])
+                k.eta, k.v, k.a = (pk[nm][:, o : o + n][:, back].T.copy()
+                                   for nm in ("eta", "v", "a"))  # fmt: skip
                 o += n
+                ci_glob += 1
+
+
+def mode_classes(G: np.ndarray, W: np.ndarray):
+    """The modes of one component grouped by their pattern of nonzero rows of the modal forces
+    ``G`` (6 × modes, (Γ S_c)ᵀ) and predictor loads ``W`` (6 × modes): the order ``perm`` (the
+    classes one after the other, each in mode order) and per class (start in ``perm``, size,
+    the nonzero rows of G, those of W). Exact zeros only (:func:`slosh_cli.tank.modal.sparsify`
+    makes the round-off of symmetry exact)."""
+    pattern = np.vstack([G != 0.0, W != 0.0]).T  # modes × 12
+    if not len(pattern):
+        return np.zeros(0, np.int64), []
+    keys, inverse = np.unique(pattern, axis=0, return_inverse=True)
+    inverse = np.asarray(inverse).ravel()
+    perm = np.argsort(inverse, kind="stable")
+    sizes = np.bincount(inverse, minlength=len(keys))
+    starts = np.concatenate(([0], np.cumsum(sizes)[:-1]))
+    classes = [(int(st), int(sz), np.flatnonzero(key[:6]), np.flatnonzero(key[6:]))
+               for st, sz, key in zip(starts, sizes, keys, strict=True)]  # fmt: skip
+    return perm, classes
+
+
+def _pairs(rows: list) -> np.ndarray:
+    """The first two indices of each list as the rows of a (len × 2) int array; a list of one
+    repeats it, an empty one gives 0 (the compiled step reads the rows its counts say, and a
+    repeated row stays in cache)."""
+    out = np.zeros((len(rows), 2), np.int64)
+    for i, r in enumerate(rows):
+        if len(r):
+            out[i] = (r[0], r[1] if len(r) > 1 else r[0])
+    return out
 
 
 def _stacked(run, ci: int, rows: list, nf: int):

@@ -2,8 +2,9 @@
 numpy
 loop of slosh_cli.coupling.kernels.step, the reference): the same arithmetic, so the same histories
 to round-off — a ship alone in waves, wind and current, and a ship with two tanks (a box with
-sloshing damping and an upright cylinder: the m = 0 and m = 1 harmonics), with the WF column and
-the per-step wave loads, coupled and uncoupled."""
+sloshing damping and an upright cylinder: the m = 0 and m = 1 harmonics; the box also without
+damping, whose modes the compiled loop steps class by class), with the WF column and the per-step
+wave loads, coupled and uncoupled."""
 
 from __future__ import annotations
 
@@ -48,10 +49,11 @@ def _same(a, b, rtol=1e-11):
     [
         ([], {}),
         (TANKS, {}),
+        ([{**TANKS[0], "damping": 0.0}, TANKS[1]], {}),
         (TANKS, {"coupled": False}),
         (TANKS[:1], {"integrator": "exponential"}),
     ],
-    ids=["ship-alone", "coupled", "uncoupled", "coupled-exponential"],
+    ids=["ship-alone", "coupled", "coupled-undamped", "uncoupled", "coupled-exponential"],
 )
 def test_consistency_compiled_loop_equals_the_numpy_loop(tanks, sim):
     ref = simulate_coupled(_case(tanks, **sim), compiled=False)
