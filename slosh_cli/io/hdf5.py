@@ -7,8 +7,11 @@ is never left incomplete. Its ``status`` says why: ``"incomplete"`` — interrup
 SIGTERM: :mod:`slosh_cli.io.interrupts`); ``"failed"`` — an error, among them a result that left its
 physical range (:mod:`slosh_cli.io.bounds`, checked at every appended block: the rows before the
 first bad one are kept); the attribute ``error`` gives the reason. Histories are resizable
-chunked datasets appended block by block and flushed every ``flush_every`` rows, so a long run
-never holds its field history in memory. Temporary files left by killed runs (a pid that no
+chunked datasets appended block by block (the chunks go to the file as they fill, so a long run
+never holds its field history in memory) and flushed every ``flush_every`` rows but at most every
+:data:`FLUSH_SECONDS` of wall time (a flush every 4 096 rows cost a 3-hour coupled storm 1.8 s of
+its output thread, most of it in the kernel, and made the writes of its last hour 3–5 times
+slower; docs/performance.md). Temporary files left by killed runs (a pid that no
 longer runs) are removed when the next run in that folder starts.
 
 Layout: root attrs ``version``, ``case_yaml``, ``resolved_case`` (JSON of the validated case with
@@ -75,6 +78,8 @@ def incomplete_path(path: Path) -> Path:
 
 
 #: Temporary result names: ``.<case>.h5.<pid>.tmp``.
+#: Shortest wall time [s] between two flushes of a result file (:meth:`ResultWriter.append`).
+FLUSH_SECONDS = 5.0
 TMP_NAME = re.compile(r"^\.(?P<name>.+\.h5)\.(?P<pid>\d+)\.tmp$")
 
 _ACTIVE: list[ResultWriter] = []
@@ -156,6 +161,7 @@ class ResultWriter:
         self.removed_tmp: list[Path] = []
         self._f: h5py.File | None = None
         self._since_flush = 0
+        self._last_flush = time.perf_counter()
         self._n = 0
         self._t_last = math.nan
         self._t0 = time.perf_counter()
@@ -405,9 +411,11 @@ class ResultWriter:
             self._n += keep
             self._t_last = float(t[keep - 1])
             self._since_flush += keep
-            if self._since_flush >= self.flush_every:
+            now = time.perf_counter()
+            if self._since_flush >= self.flush_every and now - self._last_flush >= FLUSH_SECONDS:
                 f.flush()
                 self._since_flush = 0
+                self._last_flush = now
 
     def _first_bad(self, name: str, block) -> tuple | None:
         """(row, column, value, limit) of the first row of ``block`` out of range, or None."""

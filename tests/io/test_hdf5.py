@@ -124,6 +124,29 @@ def test_writer_appends_in_chunks(tmp_path):
         assert f.attrs["status"] == "complete"
 
 
+def test_flushes_are_at_least_flush_seconds_apart(tmp_path, monkeypatch):
+    """``flush_every`` rows are due at every block here, but a flush waits FLUSH_SECONDS of wall
+    time after the last one: none during a quick run (the file is still complete at its close),
+    one per block when the interval is 0."""
+    from slosh_cli.io import hdf5
+
+    count = []
+    real = h5py.File.flush
+    monkeypatch.setattr(h5py.File, "flush", lambda self: count.append(1) or real(self))
+    for seconds, expected in ((3600.0, 0), (0.0, 5)):
+        monkeypatch.setattr(hdf5, "FLUSH_SECONDS", seconds)
+        count.clear()
+        path = tmp_path / f"f{expected}.h5"
+        with ResultWriter(path, flush_every=2) as w:
+            w.create("x", (4,), "m", "test")
+            for k in range(5):
+                w.append(np.array([k, k + 0.5]), {"x": np.full((2, 4), k)})
+            flushed = len(count)
+        assert flushed == expected
+        with h5py.File(path) as f:
+            assert f["x"].shape == (10, 4) and f.attrs["status"] == "complete"
+
+
 # --------------------------------------------------------------------------- divergence
 def _attrs(path):
     with h5py.File(path) as f:
