@@ -407,46 +407,35 @@ def _correct_predict(ec, vc, ac, esc, vsc, Gq, q, Dd, lam, two_zw, o, e, bb, hal
 def _advance(esc, vsc, ec, keep_eta, Gq, W0t, q, Dd, lam, o, e, ng, ga, gb, nw, wa, wb, bb, dt,
              out6):  # fmt: skip
     """One undamped step of the modes o … e − 1, which share their pattern of nonzero modal
-    forces (``ng`` ≤ 2 rows ``ga``, ``gb`` of Γ S_c) and predictor loads (``nw`` ≤ 2 rows ``wa``,
-    ``wb`` of W0; ``nw`` = 0: the six rows, for any other pattern): the arithmetic of
+    forces (``ng`` ≤ 2 rows ``ga``, ``gb`` of Γ S_c) and predictor loads (``nw`` = 1 or 2 rows
+    ``wa``, ``wb`` of W0; any other pattern: :func:`_advance_all`): the arithmetic of
     :func:`_correct_predict` on the predictors alone, η̈ = D (Γ q − λ η*),
     η*' = η* + Δt η̇* + Δt² η̈, η̇*' = η̇* + Δt η̈ (the Newmark weights β + ½ + (½ − β) sum to 1),
     the next step's loads W0 η*' added to ``out6``; η = η* + βΔt² η̈ stored only with
     ``keep_eta`` (the total column: probes and fields). η̇ and η̈ are not stored — the last step
     of a call takes :func:`_correct_predict`, so the states a call leaves are complete. Of the
     paper's tank, 420 of the 473 modes are forced by yaw alone and load the walls in yaw alone
-    (:func:`slosh_cli.tank.modal.sparsify`): 6 loads per mode instead of 17."""
-    if nw == 0:  # any pattern: every row
-        _advance_all(esc, vsc, ec, keep_eta, Gq, W0t, q, Dd, lam, o, e, bb, dt, out6)
-        return
+    (:func:`slosh_cli.tank.modal.sparsify`): 7 loads per mode instead of 17. One loop, its
+    branch inside: a second copy of the loop in the other branch costs numba's reference counts
+    of the slices ≈ 0.4 µs per call (measured), more than the loop itself."""
     ES, VS, E = esc[o:e], vsc[o:e], ec[o:e]
     D, L = Dd[o:e], lam[o:e]
     g0, g1 = Gq[ga, o:e], Gq[gb, o:e]
     w0, w1 = W0t[wa, o:e], W0t[wb, o:e]
     q0 = q[ga] if ng > 0 else 0.0
-    q1 = q[gb] if ng > 1 else 0.0  # a single row: g1 is g0 times 0
+    q1 = q[gb] if ng > 1 else 0.0  # a single row: g1 is g0, times 0
     dt2 = dt * dt
     s0 = s1 = 0.0
-    n = e - o
-    if keep_eta:
-        for kk in range(n):
-            es, vs = ES[kk], VS[kk]
-            a1 = D[kk] * (g0[kk] * q0 + g1[kk] * q1 - L[kk] * es)
+    for kk in range(e - o):
+        es, vs = ES[kk], VS[kk]
+        a1 = D[kk] * (g0[kk] * q0 + g1[kk] * q1 - L[kk] * es)
+        if keep_eta:
             E[kk] = es + bb * a1
-            esn = es + dt * vs + dt2 * a1
-            ES[kk] = esn
-            VS[kk] = vs + dt * a1
-            s0 += w0[kk] * esn
-            s1 += w1[kk] * esn
-    else:
-        for kk in range(n):
-            es, vs = ES[kk], VS[kk]
-            a1 = D[kk] * (g0[kk] * q0 + g1[kk] * q1 - L[kk] * es)
-            esn = es + dt * vs + dt2 * a1
-            ES[kk] = esn
-            VS[kk] = vs + dt * a1
-            s0 += w0[kk] * esn
-            s1 += w1[kk] * esn
+        esn = es + dt * vs + dt2 * a1
+        ES[kk] = esn
+        VS[kk] = vs + dt * a1
+        s0 += w0[kk] * esn
+        s1 += w1[kk] * esn
     out6[wa] += s0
     if nw > 1:
         out6[wb] += s1
@@ -454,7 +443,7 @@ def _advance(esc, vsc, ec, keep_eta, Gq, W0t, q, Dd, lam, o, e, ng, ga, gb, nw, 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
 def _advance_all(esc, vsc, ec, keep_eta, Gq, W0t, q, Dd, lam, o, e, bb, dt, out6):
-    """:func:`_advance` with all six rows of Γ S_c and W0."""
+    """:func:`_advance` with all six rows of Γ S_c and W0 (a class of any other pattern)."""
     ES, VS, E = esc[o:e], vsc[o:e], ec[o:e]
     D, L = Dd[o:e], lam[o:e]
     g0, g1, g2, g3, g4, g5 = Gq[0, o:e], Gq[1, o:e], Gq[2, o:e], Gq[3, o:e], Gq[4, o:e], Gq[5, o:e]
@@ -739,11 +728,15 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
                                              W1t, damped, t0n[c, t_])  # fmt: skip
                         else:  # mode by mode class: only the nonzero rows of Γ S_c and W0
                             for k in range(comp_cls[cc], comp_cls[cc + 1]):
-                                ko = cls_off[k]
-                                _advance(es[c], vs[c], eta[c], c == 0, Gq, W0t, qt, Dd, lam, ko,
-                                         ko + cls_n[k], cls_ng[k], cls_g[k, 0], cls_g[k, 1],
-                                         cls_nw[k], cls_w[k, 0], cls_w[k, 1], bb, dt,
-                                         t0n[c, t_])  # fmt: skip
+                                ko, ke = cls_off[k], cls_off[k] + cls_n[k]
+                                if cls_nw[k] == 0:
+                                    _advance_all(es[c], vs[c], eta[c], c == 0, Gq, W0t, qt, Dd,
+                                                 lam, ko, ke, bb, dt, t0n[c, t_])  # fmt: skip
+                                else:
+                                    _advance(es[c], vs[c], eta[c], c == 0, Gq, W0t, qt, Dd, lam,
+                                             ko, ke, cls_ng[k], cls_g[k, 0], cls_g[k, 1],
+                                             cls_nw[k], cls_w[k, 0], cls_w[k, 1], bb, dt,
+                                             t0n[c, t_])  # fmt: skip
         # ---- a run that has left the numbers: stop, the caller reports it
         finite = True
         for i in range(12):
