@@ -119,8 +119,9 @@ def _run(tmp: Path, name: str, cache: Path, **spec) -> dict:
         oc = float(a.get("output_thread_cpu_s", 0.0))
         res["march_cpu_s"], res["output_cpu_s"] = mc, oc
         res["idle_estimate_s"] = res["cpu_s"] - mc - oc + max(mc, oc)
-        if "tanks" in f:
-            res["stats"] = _statistics(f)
+        has_tanks = "tanks" in f
+    if has_tanks:
+        res["stats"] = _statistics(path)
     path.unlink()
     return res
 
@@ -144,17 +145,24 @@ def _steal_ticks() -> int:
         return -1
 
 
-def _statistics(f) -> dict:
-    """Peak (max |x|) and significant (4σ) values of the quantities of the reduced-model
-    target, from an open result file."""
-    tk = f["tanks"][next(iter(f["tanks"]))]
-    q = {
-        "roll": f["vessel/eta"][:, 3],
-        "slosh height": np.max(np.abs(tk["probe_elevation"][:]), axis=1),
-        "base shear (sway)": tk["base_shear"][:, 1],
-        "overturning moment (roll)": tk["overturning_moment"][:, 0],
-    }
-    return {k: (float(np.max(np.abs(v))), float(4.0 * np.std(v))) for k, v in q.items()}
+def _statistics(path: Path) -> dict:
+    """Peak (max |x|) and significant (4σ) values of the quantities of the reduced-model target
+    — roll, the elevation at each probe, the sway base shear and the roll overturning moment —
+    as `slosh summary` gives them (:func:`slosh_cli.io.summary.statistics`: after the start
+    ramp)."""
+    from slosh_cli.io.summary import statistics
+
+    wanted = {"vessel.roll": "roll", "base_shear_y": "base shear (sway)",
+              "overturning_moment_x": "overturning moment (roll)"}  # fmt: skip
+    out = {}
+    for st in statistics(path):
+        tail = st.key.rsplit(".", 1)[-1]
+        if st.key in wanted or tail in wanted:
+            out[wanted.get(st.key, wanted.get(tail))] = (st.max, st.significant)
+        elif st.key.endswith(".elevation") and ".probe_" in st.key:
+            out[f"slosh height, probe {st.key.split('.probe_')[1].split('.')[0]}"] = (
+                st.max, st.significant)  # fmt: skip
+    return out
 
 
 def bench_coupled(hours: float = 3.0, echo=print) -> dict:
@@ -233,8 +241,8 @@ def bench_coupled(hours: float = 3.0, echo=print) -> dict:
     echo(f"  reduced model, {REDUCED_MODES} sloshing modes + static residual: set-up cold "
          f"{reduced_cold['setup_s']:.2f} s, {hours:g} h in {reduced['wall_s']:.2f} s -> real-time "
          f"factor {res['rtf_reduced']:.0f} (host steal {100 * reduced['steal']:.0f} %); against "
-         f"the full model "
-         f"(peak, significant):")  # fmt: skip
+         f"the full model (peak, significant; after the start ramp, as `slosh summary`):"
+         )  # fmt: skip
     for k, (dp, ds) in diffs.items():
         echo(f"    {k:27s} {100 * dp:+.2f} %  {100 * ds:+.2f} %  (target within 1 %)")
     echo(f"  1 h: coupled {warm[1]['wall_s']:.2f} s, uncoupled (frozen liquid, tank driven) "
