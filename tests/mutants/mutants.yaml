@@ -297,3 +297,27 @@
   replacement: "mirror = np.where((b < 0)[:, None], 1.0, 1.0)  # F(−β) = S F(β)"
   physics: "the port–starboard mirror of the wave loads that follow the ship (negative relative headings)"
   tests: [tests/vessel/test_wave_loads.py]
+- name: coupling-compiled-class-stiffness
+  file: slosh_cli/coupling/kernels/compiled.py
+  original: "a1 = D[kk] * (g0[kk] * q0 + g1[kk] * q1 - L[kk] * es)"
+  replacement: "a1 = D[kk] * (g0[kk] * q0 + g1[kk] * q1 + L[kk] * es)"
+  physics: "sign of the modal stiffness in the compiled kernel's class-by-class (undamped) tank step"
+  tests: [tests/coupling/kernels/test_compiled.py]
+- name: coupling-compiled-class-second-row
+  file: slosh_cli/coupling/kernels/compiled.py
+  original: "q1 = q[gb] if ng > 1 else 0.0  # a single row: g1 is g0, times 0"
+  replacement: "q1 = 0.0  # a single row: g1 is g0, times 0"
+  physics: "the second forcing row (pitch of a surge mode, roll of a sway mode) in the class-by-class tank step"
+  tests: [tests/coupling/kernels/test_compiled.py]
+- name: coupling-compiled-drift-dofs
+  file: slosh_cli/coupling/kernels/compiled.py
+  original: "ddofs = np.flatnonzero(np.any(D != 0.0, axis=(0, 2))) if waves.drift else []"
+  replacement: "ddofs = np.flatnonzero(np.any(D != 0.0, axis=(0, 2)))[:2] if waves.drift else []"
+  physics: "the yaw drift moment in the compiled wave loads (the DOFs of the drift sums)"
+  tests: [tests/coupling/kernels/test_compiled.py]
+- name: modal-sparsify-tolerance
+  file: slosh_cli/tank/modal.py
+  original: "return np.where(big > tol * max(float(big.max(initial=0.0)), 1e-300), x, 0.0)"
+  replacement: "return np.where(big > 1e-4 * max(float(big.max(initial=0.0)), 1e-300), x, 0.0)"
+  physics: "sparsify cutting real (not round-off) modal forces and wall loads"
+  tests: [tests/tank/test_modal.py]

@@ -237,6 +237,14 @@ def test_sparsify_zeroes_the_forces_symmetry_forbids_and_only_those(box):
     ref = static(mm)
     assert np.abs(static(sp_) - ref).max() <= 1e-11 * np.abs(ref).max()
     assert not md.drop_unforced(full, 1.0).gamma[:, 2].any()  # the pipeline sparsifies
+    # the threshold itself: 1e-10 of the largest (rotational columns scaled by the size, 2 m)
+    G = np.zeros_like(mm.gamma)
+    G[:4, 0] = [1.0, 2e-10, 5e-11, 1e-7]
+    G[4, 5] = 1e-10 / 2.0 * 1.5  # 1.5e-10 of the largest once scaled by L = 2 m: kept
+    G[5, 5] = 1e-10 / 2.0 * 0.5  # 0.5e-10: cut
+    cut = md.sparsify(dataclasses.replace(mm, gamma=G), 2.0).gamma
+    assert cut[:4, 0].tolist() == [1.0, 2e-10, 0.0, 1e-7]
+    assert cut[4, 5] == G[4, 5] and cut[5, 5] == 0.0
 
 
 def test_double_modes_of_a_square_tank_are_rotated_onto_their_force():
