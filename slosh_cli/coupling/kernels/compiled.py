@@ -408,8 +408,8 @@ def _advance(esc, vsc, ec, keep_eta, Gq, W0t, q, Dd, lam, o, e, ng, ga, gb, nw, 
              out6):  # fmt: skip
     """One undamped step of the modes o … e − 1, which share their pattern of nonzero modal
     forces (``ng`` ≤ 2 rows ``ga``, ``gb`` of Γ S_c) and predictor loads (``nw`` = 1 or 2 rows
-    ``wa``, ``wb`` of W0; any other pattern: :func:`_advance_all`): the arithmetic of
-    :func:`_correct_predict` on the predictors alone, η̈ = D (Γ q − λ η*),
+    ``wa``, ``wb`` of W0; a class of any other pattern takes :func:`_correct_predict`): the
+    arithmetic of :func:`_correct_predict` on the predictors alone, η̈ = D (Γ q − λ η*),
     η*' = η* + Δt η̇* + Δt² η̈, η̇*' = η̇* + Δt η̈ (the Newmark weights β + ½ + (½ − β) sum to 1),
     the next step's loads W0 η*' added to ``out6``; η = η* + βΔt² η̈ stored only with
     ``keep_eta`` (the total column: probes and fields). η̇ and η̈ are not stored — the last step
@@ -439,40 +439,6 @@ def _advance(esc, vsc, ec, keep_eta, Gq, W0t, q, Dd, lam, o, e, ng, ga, gb, nw, 
     out6[wa] += s0
     if nw > 1:
         out6[wb] += s1
-
-
-@njit(cache=True, fastmath=True, error_model="numpy")
-def _advance_all(esc, vsc, ec, keep_eta, Gq, W0t, q, Dd, lam, o, e, bb, dt, out6):
-    """:func:`_advance` with all six rows of Γ S_c and W0 (a class of any other pattern)."""
-    ES, VS, E = esc[o:e], vsc[o:e], ec[o:e]
-    D, L = Dd[o:e], lam[o:e]
-    g0, g1, g2, g3, g4, g5 = Gq[0, o:e], Gq[1, o:e], Gq[2, o:e], Gq[3, o:e], Gq[4, o:e], Gq[5, o:e]
-    w0, w1, w2 = W0t[0, o:e], W0t[1, o:e], W0t[2, o:e]
-    w3, w4, w5 = W0t[3, o:e], W0t[4, o:e], W0t[5, o:e]
-    q0, q1, q2, q3, q4, q5 = q[0], q[1], q[2], q[3], q[4], q[5]
-    dt2 = dt * dt
-    s0 = s1 = s2 = s3 = s4 = s5 = 0.0
-    for kk in range(e - o):
-        es, vs = ES[kk], VS[kk]
-        f = g0[kk] * q0 + g1[kk] * q1 + g2[kk] * q2 + g3[kk] * q3 + g4[kk] * q4 + g5[kk] * q5
-        a1 = D[kk] * (f - L[kk] * es)
-        if keep_eta:
-            E[kk] = es + bb * a1
-        esn = es + dt * vs + dt2 * a1
-        ES[kk] = esn
-        VS[kk] = vs + dt * a1
-        s0 += w0[kk] * esn
-        s1 += w1[kk] * esn
-        s2 += w2[kk] * esn
-        s3 += w3[kk] * esn
-        s4 += w4[kk] * esn
-        s5 += w5[kk] * esn
-    out6[0] += s0
-    out6[1] += s1
-    out6[2] += s2
-    out6[3] += s3
-    out6[4] += s4
-    out6[5] += s5
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
@@ -729,9 +695,10 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
                         else:  # mode by mode class: only the nonzero rows of Γ S_c and W0
                             for k in range(comp_cls[cc], comp_cls[cc + 1]):
                                 ko, ke = cls_off[k], cls_off[k] + cls_n[k]
-                                if cls_nw[k] == 0:
-                                    _advance_all(es[c], vs[c], eta[c], c == 0, Gq, W0t, qt, Dd,
-                                                 lam, ko, ke, bb, dt, t0n[c, t_])  # fmt: skip
+                                if cls_nw[k] == 0:  # any other pattern: the full update
+                                    _correct_predict(eta[c], v[c], a[c], es[c], vs[c], Gq, qt, Dd,
+                                                     lam, two_zw, ko, ke, bb, half, dt, c1, W0t,
+                                                     W1t, False, t0n[c, t_])  # fmt: skip
                                 else:
                                     _advance(es[c], vs[c], eta[c], c == 0, Gq, W0t, qt, Dd, lam,
                                              ko, ke, cls_ng[k], cls_g[k, 0], cls_g[k, 1],
