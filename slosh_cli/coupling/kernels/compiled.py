@@ -202,14 +202,18 @@ ANCHOR = 64
 
 @njit(cache=True, fastmath=True, error_model="numpy")
 def _wave_loads(t, x, y, psi, gbeta, goff, omega, k, cb, sb, a_re, a_im, grid, F_re, F_im, D,
-                drift, mirror, out1, out2, zc, zs, rc, rs, track, cr, ci, pq):  # fmt: skip
+                ddofs, mirror, out1, out2, zc, zs, rc, rs, track, cr, ci, pq):  # fmt: skip
     """Per-step first-order and Newman drift loads (6,) each at the pose (x, y, ψ) and time t
     (:meth:`slosh_cli.vessel.wave_loads.WaveLoadTable.at`, the reference), into out1, out2.
 
     The components come grouped by direction (:func:`wave_inputs`): group g has the heading
     ``gbeta[g]`` and the components ``goff[g]`` … ``goff[g + 1]`` − 1, so the relative heading and
     its interpolation weights are found once per direction; the tables are (heading, DOF,
-    component), so the sums over a group's components run over contiguous memory (SIMD).
+    component), so the sums over a group's components run over contiguous slices (SIMD). The
+    first-order sum is taken at the two bracketing headings and then weighted (the same linear
+    interpolation, summed in another order); the drift sums run over ``ddofs`` only, the DOFs
+    whose drift coefficients are not all zero (surge, sway and yaw of a Newman table: the others
+    would add exact zeros); an empty ``ddofs``: no drift.
 
     The phasors e^{i(ω_j t − k_j·r)} of the components are kept in (zc, zs) from one step to the
     next: with ``track[0]`` = 0 they are evaluated (cos, sin), else last step's are turned by
@@ -274,36 +278,45 @@ def _wave_loads(t, x, y, psi, gbeta, goff, omega, k, cb, sb, a_re, a_im, grid, F
         f0 = 1.0 - f
         o, e = goff[g], goff[g + 1]
         i1 = i0 + 1
+        crg, cig = cr[o:e], ci[o:e]  # 1-D slices: the loops below vectorise
+        n = e - o
         for d in range(6):
             m = mirror[d] if neg else 1.0  # the loads of the mirrored heading (±1)
-            s1 = 0.0
-            for j in range(o, e):
-                s1 += cr[j] * (F_re[i0, d, j] * f0 + F_re[i1, d, j] * f) - ci[j] * (
-                    F_im[i0, d, j] * f0 + F_im[i1, d, j] * f
-                )
-            out1[d] += m * s1
-            if drift:
-                pr = pi = qr = qi = 0.0
-                for j in range(o, e):
-                    dj = D[i0, d, j] * f0 + D[i1, d, j] * f
-                    sq = math.sqrt(abs(dj))
-                    sg = math.copysign(sq, dj)
-                    pr += cr[j] * sq
-                    pi += ci[j] * sq
-                    qr += cr[j] * sg
-                    qi += ci[j] * sg
-                P_re[d] += pr
-                P_im[d] += pi
-                Q_re[d] += m * qr
-                Q_im[d] += m * qi
-    if drift:  # Newman: the product of the two sums over every component
-        for d in range(6):
-            out2[d] = P_re[d] * Q_re[d] + P_im[d] * Q_im[d]
+            ar0, ai0, ar1, ai1 = (
+                F_re[i0, d, o:e],
+                F_im[i0, d, o:e],
+                F_re[i1, d, o:e],
+                F_im[i1, d, o:e],
+            )
+            s0 = s1 = 0.0
+            for j in range(n):
+                s0 += crg[j] * ar0[j] - cig[j] * ai0[j]
+                s1 += crg[j] * ar1[j] - cig[j] * ai1[j]
+            out1[d] += m * (f0 * s0 + f * s1)
+        for d in ddofs:
+            m = mirror[d] if neg else 1.0
+            d0, d1 = D[i0, d, o:e], D[i1, d, o:e]
+            pr = pi = qr = qi = 0.0
+            for j in range(n):
+                dj = d0[j] * f0 + d1[j] * f
+                sq = math.sqrt(abs(dj))
+                sg = math.copysign(sq, dj)
+                pr += crg[j] * sq
+                pi += cig[j] * sq
+                qr += crg[j] * sg
+                qi += cig[j] * sg
+            P_re[d] += pr
+            P_im[d] += pi
+            Q_re[d] += m * qr
+            Q_im[d] += m * qi
+    for d in ddofs:  # Newman: the product of the two sums over every component
+        out2[d] = P_re[d] * Q_re[d] + P_im[d] * Q_im[d]
 
 
 def wave_inputs(waves):
     """The wave table's arrays in the order of :func:`_wave_loads`: components sorted (stably) by
-    direction, the group headings and offsets, the tables as (heading, DOF, component)."""
+    direction, the group headings and offsets, the tables as (heading, DOF, component), and the
+    DOFs of the drift sums (those with a coefficient ≠ 0; none when the table has no drift)."""
     order = np.argsort(waves.beta, kind="stable")
     beta = waves.beta[order]
     starts = np.concatenate(([0], np.nonzero(np.diff(beta))[0] + 1))
@@ -312,12 +325,15 @@ def wave_inputs(waves):
     def table(T):
         return np.ascontiguousarray(np.transpose(T[:, order, :], (0, 2, 1)))
 
+    D = table(np.asarray(waves.D, dtype=float))
+    ddofs = np.flatnonzero(np.any(D != 0.0, axis=(0, 2))) if waves.drift else []
+
     return (np.ascontiguousarray(beta[starts]), goff, np.ascontiguousarray(waves.omega[order]),
             np.ascontiguousarray(waves.k[order]), np.ascontiguousarray(waves.cb[order]),
             np.ascontiguousarray(waves.sb[order]), np.ascontiguousarray(waves.a.real[order]),
             np.ascontiguousarray(waves.a.imag[order]), np.ascontiguousarray(waves.grid),
-            table(waves.F.real), table(waves.F.imag),
-            table(np.asarray(waves.D, dtype=float)))  # fmt: skip
+            table(waves.F.real), table(waves.F.imag), D,
+            np.asarray(ddofs, dtype=np.int64))  # fmt: skip
 
 
 # --------------------------------------------------------------------------- modal tank pieces
@@ -388,6 +404,44 @@ def _correct_predict(ec, vc, ac, esc, vsc, Gq, q, Dd, lam, two_zw, o, e, bb, hal
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
+def _advance(esc, vsc, ec, keep_eta, Gq, W0t, q, Dd, lam, o, e, ng, ga, gb, nw, wa, wb, bb, dt,
+             out6):  # fmt: skip
+    """One undamped step of the modes o … e − 1, which share their pattern of nonzero modal
+    forces (``ng`` ≤ 2 rows ``ga``, ``gb`` of Γ S_c) and predictor loads (``nw`` = 1 or 2 rows
+    ``wa``, ``wb`` of W0; a class of any other pattern takes :func:`_correct_predict`): the
+    arithmetic of :func:`_correct_predict` on the predictors alone, η̈ = D (Γ q − λ η*),
+    η*' = η* + Δt η̇* + Δt² η̈, η̇*' = η̇* + Δt η̈ (the Newmark weights β + ½ + (½ − β) sum to 1),
+    the next step's loads W0 η*' added to ``out6``; η = η* + βΔt² η̈ stored only with
+    ``keep_eta`` (the total column: probes and fields). η̇ and η̈ are not stored — the last step
+    of a call takes :func:`_correct_predict`, so the states a call leaves are complete. Of the
+    paper's tank, 420 of the 473 modes are forced by yaw alone and load the walls in yaw alone
+    (:func:`slosh_cli.tank.modal.sparsify`): 7 loads per mode instead of 17. One loop, its
+    branch inside: a second copy of the loop in the other branch costs numba's reference counts
+    of the slices ≈ 0.4 µs per call (measured), more than the loop itself."""
+    ES, VS, E = esc[o:e], vsc[o:e], ec[o:e]
+    D, L = Dd[o:e], lam[o:e]
+    g0, g1 = Gq[ga, o:e], Gq[gb, o:e]
+    w0, w1 = W0t[wa, o:e], W0t[wb, o:e]
+    q0 = q[ga] if ng > 0 else 0.0
+    q1 = q[gb] if ng > 1 else 0.0  # a single row: g1 is g0, times 0
+    dt2 = dt * dt
+    s0 = s1 = 0.0
+    for kk in range(e - o):
+        es, vs = ES[kk], VS[kk]
+        a1 = D[kk] * (g0[kk] * q0 + g1[kk] * q1 - L[kk] * es)
+        if keep_eta:
+            E[kk] = es + bb * a1
+        esn = es + dt * vs + dt2 * a1
+        ES[kk] = esn
+        VS[kk] = vs + dt * a1
+        s0 += w0[kk] * esn
+        s1 += w1[kk] * esn
+    out6[wa] += s0
+    if nw > 1:
+        out6[wb] += s1
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _rowdot(w, x):
     s = 0.0
     for kk in range(x.size):
@@ -400,8 +454,9 @@ def _rowdot(w, x):
 def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb, Kc, Lc, Lu,
            x, u_n, tT, g_n, g_m, lf_n, lf_m, tw, prm, tau, tau_wf, env, rtol, max_iter,
            wv_on, wv_beta, wv_goff, wv_omega, wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre,
-           wv_Fim, wv_D, wv_drift, wv_mirror, wv_ramp,
-           comp_off, comp_nm, comp_tank, comp_S, lam, two_zw, Dd, W0t, W1t, Gq, Sa, Sx,
+           wv_Fim, wv_D, wv_ddofs, wv_mirror, wv_ramp,
+           comp_off, comp_nm, comp_tank, comp_S, comp_cls, cls_off, cls_n, cls_g, cls_ng, cls_w,
+           cls_nw, lam, two_zw, Dd, W0t, W1t, Gq, Sa, Sx,
            Tb, MqA, MqX, PRe, PRq, eta, v, a, qc_last, bb, c1, field_every,
            row0, X, XD, XW, TT, TWV, IT, TL, PR, frows, FE, FQ, nfield, stats):  # fmt: skip
     """Steps m0 … m1 − 1 (from t_m0) of the kernel (module docstring). States are updated in
@@ -409,6 +464,11 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
     ``(m + 1) // output_every − row0`` of the output arrays: the vessel rows, the tanks'
     tank-axes wall loads TL and probe values PR; every ``field_every``-th output row also the
     modal states (FE, FQ; their global rows in ``frows``, ``nfield[0]`` of them).
+    The modes of component cc form the classes ``comp_cls[cc]`` … ``comp_cls[cc + 1]`` − 1 of one
+    pattern of nonzero rows each: class k holds the modes ``cls_off[k]`` … + ``cls_n[k]`` − 1,
+    forced by the ``cls_ng[k]`` rows ``cls_g[k]`` of Gq and loading the ``cls_nw[k]`` rows
+    ``cls_w[k]`` of W0t (at most two each; ``cls_nw[k]`` = 0: all six rows;
+    :meth:`slosh_cli.coupling.kernels.tank_set.TankSet.pack`).
     ``stats``: [iterations, max, unconverged, step at which the state stopped being finite (0:
     never; the loop then returns at once, and so does every later call)]."""
     if stats[3] != 0:  # an earlier call left the numbers: nothing to march from
@@ -464,7 +524,7 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
                     wtrack[0] = 0.0
                 _wave_loads((m + 1) * dt, lfp[0], lfp[1], lfp[5], wv_beta, wv_goff, wv_omega,
                             wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim, wv_D,
-                            wv_drift, wv_mirror, w1, w2, wzc, wzs, wrc, wrs, wtrack, wcr,
+                            wv_ddofs, wv_mirror, w1, w2, wzc, wzs, wrc, wrs, wtrack, wcr,
                             wci, wpq)  # fmt: skip
             else:
                 wtrack[0] = 0.0
@@ -628,9 +688,22 @@ def march_steps(m0, m1, dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb,
                             qc[i] = s
                             qc_last[cc, i, c] = s
                         o = comp_off[cc]
-                        _correct_predict(eta[c], v[c], a[c], es[c], vs[c], Gq, qt, Dd, lam,
-                                         two_zw, o, o + comp_nm[cc], bb, half, dt, c1, W0t, W1t,
-                                         damped, t0n[c, t_])  # fmt: skip
+                        if damped or m == m1 - 1:  # the complete states (_advance)
+                            _correct_predict(eta[c], v[c], a[c], es[c], vs[c], Gq, qt, Dd, lam,
+                                             two_zw, o, o + comp_nm[cc], bb, half, dt, c1, W0t,
+                                             W1t, damped, t0n[c, t_])  # fmt: skip
+                        else:  # mode by mode class: only the nonzero rows of Γ S_c and W0
+                            for k in range(comp_cls[cc], comp_cls[cc + 1]):
+                                ko, ke = cls_off[k], cls_off[k] + cls_n[k]
+                                if cls_nw[k] == 0:  # any other pattern: the full update
+                                    _correct_predict(eta[c], v[c], a[c], es[c], vs[c], Gq, qt, Dd,
+                                                     lam, two_zw, ko, ke, bb, half, dt, c1, W0t,
+                                                     W1t, False, t0n[c, t_])  # fmt: skip
+                                else:
+                                    _advance(es[c], vs[c], eta[c], c == 0, Gq, W0t, qt, Dd, lam,
+                                             ko, ke, cls_ng[k], cls_g[k, 0], cls_g[k, 1],
+                                             cls_nw[k], cls_w[k, 0], cls_w[k, 1], bb, dt,
+                                             t0n[c, t_])  # fmt: skip
         # ---- a run that has left the numbers: stop, the caller reports it
         finite = True
         for i in range(12):
