@@ -428,12 +428,11 @@ class ResultWriter:
         if lim.ndim and lim.size != x.shape[1]:
             lim = np.full(x.shape[1], float(np.max(lim)))
         with np.errstate(invalid="ignore"):
-            out = ~np.isfinite(x) | (np.abs(x) >= lim)
-        rows = out.any(axis=1)
-        if not rows.any():
+            ok = np.abs(x) < lim  # NaN and ±inf fail the comparison: one test for both
+        if ok.all():
             return None
-        r = int(np.argmax(rows))
-        c = int(np.argmax(out[r]))
+        r = int(np.argmax(~ok.all(axis=1)))
+        c = int(np.argmax(~ok[r]))
         return r, c, float(x[r, c]), float(lim if lim.ndim == 0 else lim[c])
 
     def _divergence(self, t, row, name, col, value, limit) -> SloshDivergenceError:

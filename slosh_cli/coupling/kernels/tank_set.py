@@ -281,8 +281,8 @@ class TankSet:
                                                   r.post.wall_probe_ops[ci] @ p_]))  # fmt: skip
                     if field:
                         buf["field"][ci].append(p_.copy())
-            buf["loads"].append(loads)
-            buf["probes"].append(np.sum(probes, axis=0))
+            buf["loads"].append(loads[None, :])  # blocks of rows (put_block: many at once)
+            buf["probes"].append(np.sum(probes, axis=0)[None, :])
             if field:
                 buf["field_rows"].append(i)
 
@@ -303,8 +303,8 @@ class TankSet:
         ``states`` (per component the (η, η̇) rows, with :attr:`keep_states`)."""
         out = []
         for r, buf in zip(self.runs, self.buffers, strict=True):
-            loads = np.array(buf["loads"]).reshape(-1, 6)
-            probes = np.array(buf["probes"]).reshape(len(loads), -1)
+            loads = _rows(buf["loads"], 6)
+            probes = _rows(buf["probes"], len(r.post.probe_xy) + len(r.post.wall_probe_xyz))
             npf = len(r.post.probe_xy)
             rows = derived_rows(r, loads, probes[:, :npf], probes[:, npf:])
             fr = np.asarray(buf["field_rows"], dtype=np.int64)
@@ -425,8 +425,8 @@ class TankSet:
         for ti, (r, buf, (*_, comps)) in enumerate(zip(self.runs, self.buffers, self.parts,
                                                         strict=True)):  # fmt: skip
             npr = len(r.post.probe_xy) + len(r.post.wall_probe_xyz)
-            buf["loads"].extend(TL[:, ti])
-            buf["probes"].extend(PR[:, p0 : p0 + npr])
+            buf["loads"].append(TL[:, ti])
+            buf["probes"].append(PR[:, p0 : p0 + npr])
             p0 += npr
             for ci, k in enumerate(comps):
                 n = k.mm.n_modes
@@ -467,6 +467,11 @@ def mode_classes(G: np.ndarray, W: np.ndarray):
     classes = [(int(st), int(sz), np.flatnonzero(key[:6]), np.flatnonzero(key[6:]))
                for st, sz, key in zip(starts, sizes, keys, strict=True)]  # fmt: skip
     return perm, classes
+
+
+def _rows(blocks: list, width: int) -> np.ndarray:
+    """The kept blocks of rows (each n_i × ``width``) as one (Σ n_i × ``width``) array."""
+    return np.concatenate(blocks) if blocks else np.zeros((0, width))
 
 
 def _pairs(rows: list) -> np.ndarray:
