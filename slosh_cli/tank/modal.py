@@ -422,19 +422,26 @@ def excited_modes(mm: ModalModel, length: float, eta0=(), tol: float = PRUNE_TOL
     :func:`_scale` with the tank's size ``length`` [m]) and its column of every wall-load
     projection ("load") is as small; ``eta0``: the initial amplitudes (n_modes,) of each
     component that shares the model."""
-
-    def above(x):  # per mode: beyond tol of the largest
-        x = np.abs(np.asarray(x, dtype=float))
-        return x > tol * max(float(x.max(initial=0.0)), 1e-300)
-
     scale = _scale(length)
-    keep = mm.zero | above(np.abs(mm.gamma * scale[None, :]).max(axis=1))
+    keep = mm.zero | _beyond(np.abs(mm.gamma * scale[None, :]).max(axis=1), tol)
     for key, P in mm.ops.items():
-        if key == "load" or (isinstance(key, tuple) and key[0] == "load"):
-            keep |= above(np.abs(P.eta / scale[:, None]).max(axis=0))
+        if _is_load(key):
+            keep |= _beyond(np.abs(P.eta / scale[:, None]).max(axis=0), tol)
     for e in eta0:
-        keep |= above(e)
+        keep |= _beyond(e, tol)
     return np.nonzero(keep)[0]
+
+
+def _beyond(x, tol: float) -> np.ndarray:
+    """Where |x| is beyond ``tol`` of its largest entry (:func:`excited_modes`,
+    :func:`sparsify`)."""
+    x = np.abs(np.asarray(x, dtype=float))
+    return x > tol * max(float(x.max(initial=0.0)), 1e-300)
+
+
+def _is_load(key) -> bool:
+    """A wall-load projection: ``"load"`` or ``("load", …)``."""
+    return key == "load" or (isinstance(key, tuple) and key[0] == "load")
 
 
 def prune(mm: ModalModel, keep) -> ModalModel:
@@ -475,14 +482,10 @@ def sparsify(mm: ModalModel, length: float, tol: float = PRUNE_TOL) -> ModalMode
     scale = _scale(length)
 
     def cut(x, w):  # x with the entries of |x · w| beyond tol of the largest kept
-        big = np.abs(x * w)
-        return np.where(big > tol * max(float(big.max(initial=0.0)), 1e-300), x, 0.0)
+        return np.where(_beyond(x * w, tol), x, 0.0)
 
-    ops = {}
-    for key, P in mm.ops.items():
-        if key == "load" or (isinstance(key, tuple) and key[0] == "load"):
-            P = Projection(cut(P.eta, 1.0 / scale[:, None]), P.q)
-        ops[key] = P
+    ops = {key: Projection(cut(P.eta, 1.0 / scale[:, None]), P.q) if _is_load(key) else P
+           for key, P in mm.ops.items()}  # fmt: skip
     return dataclasses.replace(mm, gamma=cut(mm.gamma, scale[None, :]), ops=ops)
 
 

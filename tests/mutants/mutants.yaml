@@ -317,7 +317,7 @@
   tests: [tests/coupling/kernels/test_compiled.py]
 - name: modal-sparsify-tolerance
   file: slosh_cli/tank/modal.py
-  original: "return np.where(big > tol * max(float(big.max(initial=0.0)), 1e-300), x, 0.0)"
-  replacement: "return np.where(big > 1e-4 * max(float(big.max(initial=0.0)), 1e-300), x, 0.0)"
+  original: "return np.where(_beyond(x * w, tol), x, 0.0)"
+  replacement: "return np.where(_beyond(x * w, 1e-4), x, 0.0)"
   physics: "sparsify cutting real (not round-off) modal forces and wall loads"
   tests: [tests/tank/test_modal.py]
