@@ -10,7 +10,7 @@ first bad one are kept); the attribute ``error`` gives the reason. Histories are
 chunked datasets appended block by block (the chunks go to the file as they fill, so a long run
 never holds its field history in memory) and flushed every ``flush_every`` rows but at most every
 :data:`FLUSH_SECONDS` of wall time (a flush every 4 096 rows cost a 3-hour coupled storm 1.8 s of
-its output thread, most of it in the kernel, and made the writes of its last hour 3–5 times
+its output thread, most of it in the kernel, and made the writes of its last hour 2–5 times
 slower; docs/performance.md). Temporary files left by killed runs (a pid that no
 longer runs) are removed when the next run in that folder starts.
 
@@ -77,9 +77,9 @@ def incomplete_path(path: Path) -> Path:
     return path.with_name(path.stem + ".incomplete.h5")
 
 
-#: Temporary result names: ``.<case>.h5.<pid>.tmp``.
 #: Shortest wall time [s] between two flushes of a result file (:meth:`ResultWriter.append`).
 FLUSH_SECONDS = 5.0
+#: Temporary result names: ``.<case>.h5.<pid>.tmp``.
 TMP_NAME = re.compile(r"^\.(?P<name>.+\.h5)\.(?P<pid>\d+)\.tmp$")
 
 _ACTIVE: list[ResultWriter] = []
