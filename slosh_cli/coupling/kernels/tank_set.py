@@ -304,7 +304,7 @@ class TankSet:
         out = []
         for r, buf in zip(self.runs, self.buffers, strict=True):
             loads = _rows(buf["loads"], 6)
-            probes = _rows(buf["probes"], len(r.post.probe_xy) + len(r.post.wall_probe_xyz))
+            probes = _rows(buf["probes"], _n_probes(r))
             npf = len(r.post.probe_xy)
             rows = derived_rows(r, loads, probes[:, :npf], probes[:, npf:])
             fr = np.asarray(buf["field_rows"], dtype=np.int64)
@@ -335,7 +335,7 @@ class TankSet:
         put back in their order by :meth:`unpack` and :meth:`put_block`."""
         off, nm, tank, S, lam, tz, D, W0, W1, Gq, eta, v, a = ([] for _ in range(13))
         cls_comp, cls_off, cls_n, cls_g, cls_w = [0], [], [], [], []
-        self._perm = []
+        self._back = []  # per component: the kernel's mode order back to the model's
         Sa, Sx, Tb, MqA, MqX = [], [], [], [], []
         pr_e, pr_q, pr_tank = [], [], []
         Mtot = sum(k.mm.n_modes for *_, comps in self.parts for k in comps)
@@ -348,14 +348,14 @@ class TankSet:
             Tb.append(T_b)
             MqA.append(sum(k.Mq @ S_a for k in comps))
             MqX.append(sum(k.Mq @ S_x for k in comps))
-            npr = len(r.post.probe_xy) + len(r.post.wall_probe_xyz)
+            npr = _n_probes(r)
             Pe = np.zeros((npr, Mtot))
             Pq = np.zeros((npr, C, 6))
             for ci, k in enumerate(comps):
                 n = k.mm.n_modes
                 G_c = k.mm.gamma @ k.S_c
                 perm, classes = mode_classes(G_c.T, k.W0)
-                self._perm.append(perm)
+                self._back.append(np.argsort(perm))
                 for start, size, gi, wi in classes:
                     cls_off.append(o + start)
                     cls_n.append(size)
@@ -424,13 +424,13 @@ class TankSet:
         o, ci_glob, p0 = 0, 0, 0
         for ti, (r, buf, (*_, comps)) in enumerate(zip(self.runs, self.buffers, self.parts,
                                                         strict=True)):  # fmt: skip
-            npr = len(r.post.probe_xy) + len(r.post.wall_probe_xyz)
+            npr = _n_probes(r)
             buf["loads"].append(TL[:, ti])
             buf["probes"].append(PR[:, p0 : p0 + npr])
             p0 += npr
             for ci, k in enumerate(comps):
                 n = k.mm.n_modes
-                back = np.argsort(self._perm[ci_glob])  # the modes in their order
+                back = self._back[ci_glob]
                 for j in range(len(frows)):
                     buf["field"][ci].append((FE[j, o : o + n][back], FQ[j, ci_glob]))
                 o += n
@@ -443,7 +443,7 @@ class TankSet:
         for *_, comps in self.parts:
             for k in comps:
                 n = k.mm.n_modes
-                back = np.argsort(self._perm[ci_glob])
+                back = self._back[ci_glob]
                 k.eta, k.v, k.a = (pk[nm][:, o : o + n][:, back].T.copy()
                                    for nm in ("eta", "v", "a"))  # fmt: skip
                 o += n
@@ -467,6 +467,11 @@ def mode_classes(G: np.ndarray, W: np.ndarray):
     classes = [(int(st), int(sz), np.flatnonzero(key[:6]), np.flatnonzero(key[6:]))
                for st, sz, key in zip(starts, sizes, keys, strict=True)]  # fmt: skip
     return perm, classes
+
+
+def _n_probes(run) -> int:
+    """The probe values of a run's rows: free-surface probes, then wall probes."""
+    return len(run.post.probe_xy) + len(run.post.wall_probe_xyz)
 
 
 def _rows(blocks: list, width: int) -> np.ndarray:
