@@ -177,7 +177,7 @@ def load(key: str, folder: Path | None = None, kind: str = "modal"):
         return None
     try:
         with np.load(path, allow_pickle=False) as z:
-            return _unpack(z) if kind == "modal" else _unpack_fe(z)
+            return _CODECS[kind][1](z)
     except Exception:  # a truncated or foreign file: recompute (and overwrite)
         return None
 
@@ -194,7 +194,7 @@ def store(key: str, mm, folder: Path | None = None, kind: str = "modal") -> Path
         dest.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{key}.", suffix=".npz", dir=dest)
         with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **(_pack(mm) if kind == "modal" else _pack_fe(mm)))
+            np.savez(fh, **_CODECS[kind][0](mm))
         os.replace(tmp, dest / f"{key}.npz")
     except OSError:
         return None
@@ -249,6 +249,10 @@ def _unpack_fe(z) -> FEModel:
     return FEModel(K=_csr(z, "K"), M=_csr(z, "M"), B=z["B"], L=z["L"], dofs=z["dofs"],
                    fs=z["fs"], fs_xy=z["fs_xy"], fs_weights=z["fs_weights"], rho=rho, g=g,
                    sound_speed=c, harmonic=None if harmonic < 0 else harmonic)  # fmt: skip
+
+
+#: The entries of each folder of the cache: (pack to arrays, unpack from an open npz).
+_CODECS = {"modal": (_pack, _unpack), "fe": (_pack_fe, _unpack_fe)}
 
 
 def assemble_cached(tm, rho: float, sound_speed: float, g: float,
