@@ -3,6 +3,11 @@ PYTHON ?= python3
 VENV   := .venv
 # single-threaded BLAS: the solvers are sparse (see slosh_cli/cli/__init__.py)
 export OPENBLAS_NUM_THREADS ?= 1
+# Python's bytecode cache on: with PYTHONDONTWRITEBYTECODE set (some sandboxes and CI images set
+# it) no .pyc is ever written, and every interpreter — each test worker, each `slosh` process a
+# test or a sweep starts — compiles its ~900 modules from source: 8.5 s to import the package
+# instead of 2.5 s (docs/performance.md "CI time"). The cache files go to __pycache__ (ignored).
+unexport PYTHONDONTWRITEBYTECODE
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 
