@@ -402,8 +402,12 @@ class Kernel:
         npr = pk["PRe"].shape[0]
         fb = bool(T.feedback)
         dt = self.dt
+        # Φ and Q contiguous (of the exponential step they are views of one matrix exponential):
+        # one layout, one compiled march_steps (each layout is a compilation of its own, ≈ 50 s)
+        c = np.ascontiguousarray
         vstep = cm.VesselStep(
-            dt, output_every, ncol, ls.Phi, ls.P, ls.Q, ls.A[:12], ls.B[:12], self.Xg, self.Tg, fb,
+            dt, output_every, ncol, c(ls.Phi), ls.P, c(ls.Q), ls.A[:12], ls.B[:12], self.Xg,
+            self.Tg, fb,
             self.Kc if fb else np.zeros((6, 6)), self.Lc if fb else np.zeros((6, self.n)),
             self.Lu if fb else np.zeros((6, 12)), cm.pack_nonlinear(self.p), self.rtol,
             self.max_iter, *_memory_inputs(ls, T if fb else None),

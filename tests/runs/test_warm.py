@@ -27,14 +27,16 @@ def test_every_case_of_the_warm_up_runs(warmed):
     assert len(set(names)) == len(names)  # one name per case
 
 
-def test_the_warm_up_reaches_the_compiled_kernels_with_both_vessel_steps(warmed):
+def test_the_warm_up_reaches_the_compiled_kernels_with_one_vessel_step_signature(warmed):
     """The coupled linear tank (trapezoidal step: Φ, Q arrays of their own) and the ship alone
-    under DP (exponential step: Φ, Q views of one matrix exponential) are the two signatures of
-    the step loop (the DP loop and its linear program are compiled inside it); the coupled
-    nonlinear tank's march (alone and with linear tanks: one signature, the empty packed linear
-    tanks have the types of a mix's) and the nonlinear tank's step are compiled too (numba's
-    dispatchers list what this process compiled or loaded)."""
-    layouts = {_layouts(s) for s in compiled.march_steps.signatures}
-    assert {("C", "C"), ("A", "A")} <= layouts, layouts
+    under DP (exponential step: Φ, Q views of one matrix exponential, passed as contiguous
+    copies) share one signature of the step loop (the DP loop and its linear program are
+    compiled inside it): a second layout would be a second compilation of ≈ 50 s in every
+    fresh process that meets it. The coupled nonlinear tank's march (alone and with linear
+    tanks: one signature, the empty packed linear tanks have the types of a mix's) and the
+    nonlinear tank's step are compiled too (numba's dispatchers list what this process compiled
+    or loaded)."""
+    layouts = [_layouts(s) for s in compiled.march_steps.signatures]
+    assert layouts == [("C", "C")], layouts
     for kernel in (nonlinear_coupled.march_mixed, nonlinear_tank.advance):
         assert kernel.signatures, kernel
