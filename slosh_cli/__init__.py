@@ -16,8 +16,9 @@ need not know where a function lives::
 The layers below it, top to bottom: ``cli`` → ``sweep`` → ``runs`` (drivers) → ``models`` (case
 → model objects) → ``kernels`` (arrays in, arrays out) → ``tank`` | ``vessel`` → ``environment``
 → ``fem`` → ``mesh`` → ``geometry``; ``io`` (result files) beside ``models``, ``plots`` beside
-``sweep``; the case schema ``config``, the result layout ``layout``, ``constants`` and
-``errors`` are leaves every layer may import. The contracts are import-linter's
+``sweep``; the case schema ``config``, the result layout ``layout``, ``constants``,
+``errors`` and ``workers`` (how a sweep's worker processes start) are leaves every layer may
+import. The contracts are import-linter's
 (``pyproject.toml``, ``make lint``).
 """
 

@@ -30,8 +30,9 @@ from slosh_cli.layout import SWEEP_POINTS_CSV as POINTS_CSV
 from slosh_cli.layout import SWEEP_SUMMARY_CSV as SUMMARY_CSV
 from slosh_cli.layout import SWEEP_SUMMARY_H5 as SUMMARY_H5
 from slosh_cli.sweep import plan_sweep
-from slosh_cli.sweep.execution import parse_scheduler, prestart, run_sweep
+from slosh_cli.sweep.execution import parse_scheduler, run_sweep
 from slosh_cli.sweep.summary import warnings_report
+from slosh_cli.workers import prestart
 
 
 def _progress(enabled: bool, total: int):
@@ -130,7 +131,7 @@ def sweep(
     if scheduler is not None:
         parse_scheduler(scheduler)  # the address's format: exit 2 before anything else
     if scheduler is None and not dry_run:
-        prestart()  # the workers' server imports the library while the cases are validated
+        prestart()  # if `slosh` did not start it: it imports while the cases are validated
     plan = plan_sweep(case, set_, sweep_file=sweep_file, zip_=zip_, seeds=seeds)
     base, spec, cases = plan.base, plan.spec, plan.cases
     if rao:

@@ -24,6 +24,7 @@ from slosh_cli.environment.current import current_load, relative_velocity
 from slosh_cli.environment.wind import relative_wind, wind_load
 from slosh_cli.errors import SloshDivergenceError, SloshRunError
 from slosh_cli.io.hdf5 import ResultWriter
+from slosh_cli.kernels import nonlinear_coupled
 from slosh_cli.kernels.closed_loop import DPControl, axis_capacity, thrust_load_history
 from slosh_cli.kernels.step import Kernel, StepLoads, _wave_columns, lf_pose, linear_step
 from slosh_cli.kernels.vessel import split_lf_wf
@@ -421,14 +422,6 @@ def _nonlinear(case) -> bool:
     return any(t.model == "nonlinear" for t in case.tanks)
 
 
-def _nonlinear_kernel():
-    """The coupled nonlinear-tank kernel: numba (0.2–0.6 s to import) is loaded only by the runs
-    that step a vessel, as :func:`slosh_cli.kernels.step._compiled` does."""
-    from slosh_cli.kernels import nonlinear_coupled  # deferred for numba's import (docstring)
-
-    return nonlinear_coupled
-
-
 def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None, sink=None,
                                duration=None, block: int = 4096, compiled=None,
                                keep_states: bool = False) -> dict:  # fmt: skip
@@ -444,7 +437,7 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
     ``keep_states``: the linear tanks' modal states (``tank_states``, as
     :func:`simulate_coupled`) and the nonlinear tanks' β, β̇ (``nonlinear_states``) of every
     output row."""
-    nc = _nonlinear_kernel()
+    nc = nonlinear_coupled
     cm = nc.cm
     setup = setup or build_coupled_nonlinear(case, base_dir)
     sim = case.simulation

@@ -34,6 +34,7 @@ import time
 from pathlib import Path
 
 from slosh_cli.config import Case, validate
+from slosh_cli.kernels import compiled, nonlinear_coupled, nonlinear_tank
 from slosh_cli.runs import run
 
 _SHIP = {"database": "supply80"}
@@ -171,6 +172,47 @@ GROUPS = {
         _coupled_nonlinear,
     ),
 }
+
+
+#: The compiled entry points of the runs (each compiled with its callees): the vessel step loop
+#: (ship alone, DP, linear tanks), the nonlinear coupled march, the nonlinear tank's step.
+ENTRY_POINTS = (compiled.march_steps, nonlinear_coupled.march_mixed, nonlinear_tank.advance)
+
+
+def cache_is_warm(kernels=ENTRY_POINTS) -> bool:
+    """Whether numba's disk cache holds machine code of every one of ``kernels`` for its source
+    as it is now: an index file whose source stamp (the module's modification time and size) is
+    the current one — numba's own test when it loads a cached kernel. A process that finds it
+    so loads the kernels instead of compiling them, and several such processes started at once
+    race for nothing (a sweep's workers need no warm-up run before them). False without numba
+    (the numpy loops: nothing to compile) and for a cache numba cannot read."""
+    for k in kernels:
+        try:
+            if not k._cache._cache_file._load_index():
+                return False
+        except Exception:  # noqa: BLE001 - no numba, or a cache of another numba: not warm
+            return False
+    return True
+
+
+def load_cached(kernels=ENTRY_POINTS) -> int:
+    """Load into this process the machine code numba's disk cache holds for ``kernels``, compiling
+    nothing: each signature of a kernel's index whose whole cache key (the argument types, this
+    CPU, the function's bytecode) is the one this process would look up. A process forked after
+    it has the kernels in memory (the workers of a sweep, forked from a server that called
+    this: :mod:`slosh_cli.sweep.preload`) instead of reading them in its first run. Returns the
+    number of signatures loaded; 0 with a cold cache or without numba."""
+    n = 0
+    for k in kernels:
+        try:
+            cache, codegen = k._cache, k.targetctx.codegen()
+            for key in cache._cache_file._load_index():
+                if cache._index_key(key[0], codegen) == key:
+                    k.compile(key[0])  # found in the cache: loaded, not compiled
+                    n += 1
+        except Exception:  # noqa: BLE001 - no numba, or a cache of another numba: nothing loaded
+            continue
+    return n
 
 
 def warm(group: str) -> dict[str, float]:

@@ -18,7 +18,8 @@ killed are removed when the next one starts.
 
 **Local pool** (``workers`` processes, default the number of cores): each worker is a process
 started once (``forkserver``: forked from a server process that has imported the library, so a
-worker starts in milliseconds), which runs one case at a time, sent by the parent through a
+worker starts in milliseconds; :mod:`slosh_cli.workers`, which the ``slosh`` executable starts
+before it imports the library itself), which runs one case at a time, sent by the parent through a
 pipe, and sends back its record (status, error, statistics). Workers load OpenBLAS with one
 thread each (``OPENBLAS_NUM_THREADS``, ``OMP_NUM_THREADS``, ``MKL_NUM_THREADS`` = 1 unless set):
 N workers share N cores without oversubscribing them. A worker that dies during a case
@@ -50,8 +51,9 @@ code in ``__pycache__``. Workers started together on a cold cache would each com
 20 s) and write the cache at the same time. So the parent first runs, for each run kind of the
 sweep that uses the kernel (ship-only, DP, coupled), the first case of that kind shortened to a
 few steps (:func:`warm_up`): the kernel is compiled once and the workers load it from the cache.
-A single local worker (``workers`` 1, or one case to run) has nothing to race with and compiles
-or loads the kernel itself: no warm-up.
+A cache that holds the kernels already needs no such run (it would cost seconds of the sweep's
+wall time for nothing). A single local worker (``workers`` 1, or one case to run) has nothing
+to race with and compiles or loads the kernel itself: no warm-up.
 On a Dask cluster the same is done on one worker of each other host before the cases are
 submitted.
 """
@@ -89,7 +91,10 @@ from slosh_cli.kernels import step as kernel_step
 from slosh_cli.layout import SWEEP_CASES, SWEEP_MANIFEST
 from slosh_cli.runs import run
 from slosh_cli.runs.frequency import rao_case
+from slosh_cli.runs.warm import cache_is_warm
 from slosh_cli.sweep.summary import summarise_sweep
+from slosh_cli.workers import context as worker_context
+from slosh_cli.workers import one_thread_each
 
 #: Sub-folders and files of a sweep folder (module docstring).
 CASES, WORK, MANIFEST, LOG, TOKEN, LOCK = (
@@ -359,10 +364,14 @@ def shortened(task: dict) -> dict:
 def warm_up(tasks: list[dict]) -> dict:
     """Compile (or load from its cache) the numba kernel once in this process before workers
     start (module docstring): a shortened run of the first case of each run kind that uses it,
-    in a temporary folder. Returns {kind: seconds}. A warm-up run that fails is ignored (the
-    case's own run reports the error)."""
+    in a temporary folder. Returns {kind: seconds}; empty when numba's cache already holds the
+    kernels (:func:`slosh_cli.runs.warm.cache_is_warm`: the workers load them, there is no
+    compilation to race for, and the run would only cost the sweep its seconds). A warm-up run
+    that fails is ignored (the case's own run reports the error)."""
 
     done: dict[str, float] = {}
+    if cache_is_warm():
+        return done
     for task in tasks:
         kind = task.get("kind")
         if task.get("rao") or kind not in COMPILED_KINDS or kind in done:
@@ -428,48 +437,6 @@ def _worker_main(conn, main_pid: int) -> None:
                 return
 
 
-#: Thread-pool sizes of the numerical libraries, read when they load: a local worker gets one
-#: thread each unless the user set them (N workers on N cores; more would oversubscribe them).
-THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
-
-
-@contextlib.contextmanager
-def _one_thread_each():
-    """Set the unset :data:`THREAD_VARS` to 1 in this process's environment while a worker (or
-    the server it is forked from) starts, so that it loads OpenBLAS with one thread; restored
-    afterwards (the parent's own libraries are loaded already)."""
-    added = [v for v in THREAD_VARS if v not in os.environ]
-    for v in added:
-        os.environ[v] = "1"
-    try:
-        yield
-    finally:
-        for v in added:
-            os.environ.pop(v, None)
-
-
-def _context():
-    import multiprocessing as mp
-
-    if "forkserver" in mp.get_all_start_methods():
-        ctx = mp.get_context("forkserver")
-        with contextlib.suppress(Exception):
-            ctx.set_forkserver_preload([__name__])  # this module imports every run module
-        return ctx
-    return mp.get_context("spawn")
-
-
-def prestart() -> None:
-    """Start the server the local workers are forked from now, so that it imports the library
-    while the parent validates the cases (it is started on first use otherwise)."""
-    ctx = _context()
-    if ctx.get_start_method() == "forkserver":
-        from multiprocessing import forkserver
-
-        with contextlib.suppress(Exception), _one_thread_each():
-            forkserver.ensure_running()
-
-
 class _Worker:
     def __init__(self, ctx, main_pid: int):
         parent, child = ctx.Pipe(duplex=True)
@@ -477,7 +444,7 @@ class _Worker:
         self.proc = ctx.Process(
             target=_worker_main, args=(child, main_pid), daemon=True, name="slosh-sweep-worker"
         )
-        with _one_thread_each():
+        with one_thread_each():
             self.proc.start()
         child.close()
         self.task: dict | None = None
@@ -500,7 +467,7 @@ def run_local(
     :data:`STOP_GRACE` s) and the interrupt goes on."""
     from multiprocessing.connection import wait
 
-    ctx = _context()
+    ctx = worker_context()
     main_pid = os.getpid()
     queue = deque(tasks)
     pool: list[_Worker] = []

@@ -3,6 +3,10 @@ argument types of the runs, so that a process started after it loads them from n
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+
 import pytest
 
 from slosh_cli.kernels import compiled, nonlinear_coupled, nonlinear_tank
@@ -40,3 +44,30 @@ def test_the_warm_up_reaches_the_compiled_kernels_with_one_vessel_step_signature
     assert layouts == [("C", "C")], layouts
     for kernel in (nonlinear_coupled.march_mixed, nonlinear_tank.advance):
         assert kernel.signatures, kernel
+
+
+def _never_called(x):  # a kernel whose cache index nothing ever writes
+    return x
+
+
+def test_cache_is_warm_after_the_warm_up_and_not_with_a_kernel_never_compiled(warmed):
+    assert warm.cache_is_warm()
+    numba = pytest.importorskip("numba")
+    fresh = numba.njit(cache=True)(_never_called)
+    assert not warm.cache_is_warm((*warm.ENTRY_POINTS, fresh))
+
+
+def test_load_cached_reads_every_entry_point_and_compiles_nothing(warmed):
+    """In a fresh process (as the sweep's worker server): each entry point has a signature
+    afterwards, each found in numba's cache (its hits), none compiled (no miss)."""
+    code = (
+        "import json\n"
+        "from slosh_cli.runs import warm\n"
+        "n = warm.load_cached()\n"
+        "ks = warm.ENTRY_POINTS\n"
+        "print(json.dumps([n, [sum(k.stats.cache_hits.values()) for k in ks],\n"
+        "                  [sum(k.stats.cache_misses.values()) for k in ks]]))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    n, hits, misses = json.loads(out.stdout.strip().splitlines()[-1])
+    assert n >= len(warm.ENTRY_POINTS) and min(hits) >= 1 and max(misses) == 0, (n, hits, misses)

@@ -310,3 +310,20 @@ def test_a_sweep_of_coupled_cases_and_of_rao(tmp_path):
         st = json.loads(f["statistics"].attrs["json"])
     assert r["statistics"]["significant"][0, j] == st["coupled"]["significant_double_amplitude"][3]
     assert r["statistics"]["mpm_3h"][0, j] == st["coupled"]["mpm_3h"][3]
+
+
+def test_the_warm_up_runs_only_on_a_cold_kernel_cache(tmp_path, monkeypatch):
+    """The parent's warm-up run (a shortened first case of each compiled kind) is there so that
+    workers started together do not compile the kernels at once; with the kernels in numba's
+    cache already it would only add its seconds to the sweep's wall time."""
+    from slosh_cli.sweep import execution as ex
+    from slosh_cli.sweep.spec import build_cases, make_spec, parse_set
+
+    cases = build_cases(write_ship(tmp_path), make_spec([parse_set("simulation.seed=1,2")]),
+                        check=False)  # fmt: skip
+    tasks = [ex.make_task(c, tmp_path, "") for c in cases]
+    assert tasks[0]["kind"] in ex.COMPILED_KINDS
+    monkeypatch.setattr(ex, "cache_is_warm", lambda: True)
+    assert ex.warm_up(tasks) == {}
+    monkeypatch.setattr(ex, "cache_is_warm", lambda: False)
+    assert set(ex.warm_up(tasks)) == {tasks[0]["kind"]}

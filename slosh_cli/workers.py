@@ -1,0 +1,71 @@
+"""How the local worker processes of a sweep start (docs/sweep.md, "Execution"): forked from a
+server process (``forkserver``) that has imported the sweep's execution module, with one thread
+for each numerical library. A leaf of the floors (the standard library only): the ``slosh``
+executable starts the server from here before it imports the library itself
+(:func:`slosh_cli.__main__.main`), and :mod:`slosh_cli.sweep.execution` forks its workers from it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing as mp
+import os
+
+#: The module the server imports before it forks a worker: every run module, and the compiled
+#: kernels numba's disk cache holds.
+PRELOAD = "slosh_cli.sweep.preload"
+#: Thread-pool sizes of the numerical libraries, read when they load: a local worker gets one
+#: thread each unless the user set them (N workers on N cores; more would oversubscribe them).
+THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+@contextlib.contextmanager
+def one_thread_each():
+    """Set the unset :data:`THREAD_VARS` to 1 in this process's environment while a worker (or
+    the server it is forked from) starts, so that it loads OpenBLAS with one thread; restored
+    afterwards (the parent's own libraries are loaded already)."""
+    added = [v for v in THREAD_VARS if v not in os.environ]
+    for v in added:
+        os.environ[v] = "1"
+    try:
+        yield
+    finally:
+        for v in added:
+            os.environ.pop(v, None)
+
+
+def context():
+    """The multiprocessing context of the local workers: ``forkserver`` preloading
+    :data:`PRELOAD` where the platform has it, ``spawn`` elsewhere."""
+    if "forkserver" in mp.get_all_start_methods():
+        ctx = mp.get_context("forkserver")
+        with contextlib.suppress(Exception):
+            ctx.set_forkserver_preload([PRELOAD])
+        return ctx
+    return mp.get_context("spawn")
+
+
+def prestart() -> None:
+    """Start the server the local workers are forked from now (it is started on first use
+    otherwise), so that its import of the library (2–3 s) runs while this process imports its
+    own and validates the cases. Nothing without ``forkserver``; a server that fails to start
+    is started again on first use."""
+    ctx = context()
+    if ctx.get_start_method() == "forkserver":
+        from multiprocessing import forkserver
+
+        with contextlib.suppress(Exception), one_thread_each():
+            forkserver.ensure_running()
+
+
+def sweeps_locally(argv: list[str]) -> bool:
+    """Whether the command line ``argv`` (without the program name) is a ``slosh sweep`` that
+    runs on local workers: the first word that is not an option is ``sweep``, and neither
+    ``--scheduler`` (a Dask cluster), ``--dry-run`` nor a help option is on the line. A guess
+    from the words alone (the command's own parser decides later): a wrong guess costs an idle
+    server process or a later start."""
+    words = [a for a in argv if not a.startswith("-")]
+    if not words or words[0] != "sweep":
+        return False
+    flags = {a.split("=", 1)[0] for a in argv if a.startswith("-")}
+    return not flags & {"--scheduler", "--dry-run", "--help", "-h"}
