@@ -6,7 +6,8 @@ coarser tank mesh (1.5 m) and Hs = 1, 1.5, …, 4.5 m (``--set environment.waves
 * the 8 cases run one after the other in one process (``runner.run``, no sweep machinery):
   the reference time;
 * ``slosh sweep`` with 1 worker and with 2 workers (``--no-plots``), wall time of the command;
-* the speed-up (1 worker / 2 workers; target ≥ 1.7 on 2 cores) and the sweep machinery's
+* the speed-up (1 worker / 2 workers, :data:`REPEATS` pairs in turn, the median and each
+  pair's; target ≥ 1.8 on 2 cores, issue 25) and the sweep machinery's
   overhead per case, (1-worker sweep − reference) / 8 (target < 0.5 s): the validation and
   checks of every case, the worker server's start, the kernel warm-up, the dispatch, the
   statistics and the summary;
@@ -32,6 +33,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from slosh_cli.runs import run
@@ -41,6 +43,8 @@ from slosh_cli.sweep.spec import build_cases, make_spec, parse_set
 CASE = Path(__file__).resolve().parents[2] / "cases" / "supply80_coupled_tank.yaml"
 AXIS = "environment.waves.hs=1:4.5:0.5"
 N_CASES = 8
+#: pairs of sweeps (1 worker, 2 workers) run in turn; the median pair's figures are printed
+REPEATS = 3
 
 
 def _write_case(folder: Path, duration: float) -> Path:
@@ -92,7 +96,7 @@ def _timed(cmd: list[str]) -> float:
     return dt
 
 
-def bench_sweep(duration: float = 400.0) -> dict:
+def bench_sweep(duration: float = 400.0, repeats: int = REPEATS) -> dict:
     """Run the benchmark, print the figures and return them."""
     slosh = str(Path(sys.executable).with_name("slosh"))
     load0 = os.getloadavg()
@@ -116,10 +120,17 @@ def bench_sweep(duration: float = 400.0) -> dict:
             ]
         )
         base = [slosh, "sweep", str(case), "--set", AXIS, "--no-plots", "-q"]
-        t1 = _timed([*base, "-o", str(tmp / "w1"), "--workers", "1"])
-        t2 = _timed([*base, "-o", str(tmp / "w2"), "--workers", "2"])
+        pairs = []  # (1 worker, 2 workers), REPEATS times in turn: each pair's ratio is kept
+        for i in range(repeats):
+            one = _timed([*base, "-o", str(tmp / f"w1-{i}"), "--workers", "1"])
+            pairs.append((one, _timed([*base, "-o", str(tmp / f"w2-{i}"), "--workers", "2"])))
+        ratios = [a / b for a, b in pairs]
+        k = int(np.argsort(ratios)[len(ratios) // 2])  # the pair of the median ratio
+        t1, t2 = pairs[k]
         same = subprocess.run(
-            [slosh, "compare", str(tmp / "w2"), str(tmp / "w1")], capture_output=True, text=True
+            [slosh, "compare", str(tmp / "w2-0"), str(tmp / "w1-0")],
+            capture_output=True,
+            text=True,
         )
     spin1 = machine_speedup()
     load1 = os.getloadavg()
@@ -131,6 +142,7 @@ def bench_sweep(duration: float = 400.0) -> dict:
         "workers1_s": t1,
         "workers2_s": t2,
         "speedup": t1 / t2,
+        "speedups": ratios,
         "overhead_per_case_s": (t1 - t_seq) / N_CASES,
         "identical": same.returncode == 0,
     }
@@ -142,8 +154,10 @@ def bench_sweep(duration: float = 400.0) -> dict:
         f"  the cases one after the other in one process: {t_seq:.1f} s "
         f"({t_seq / N_CASES:.2f} s per case, process start included)"
     )
-    print(f"  slosh sweep --workers 1: {t1:.1f} s; --workers 2: {t2:.1f} s")
-    print(f"  speed-up on 2 workers: {res['speedup']:.2f}x (target >= 1.7)")
+    print(f"  slosh sweep --workers 1: {t1:.1f} s; --workers 2: {t2:.1f} s (the median pair)")
+    print(f"  speed-up on 2 workers: {res['speedup']:.2f}x (target >= 1.8; each pair: "
+          f"{', '.join(f'{r:.2f}' for r in ratios)}); {res['speedup'] / max(spin0, spin1):.0%} "
+          "of the machine's best (the pure-Python loop below)")  # fmt: skip
     print(
         f"  sweep machinery overhead per case: {res['overhead_per_case_s']:.2f} s (target < 0.5 s)"
     )
