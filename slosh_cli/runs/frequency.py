@@ -107,7 +107,7 @@ class TankResponse:
         for ci, (a, qc) in enumerate(amps):
             if r.solver == "modal":
                 P = r.projections[ci][name]
-                v = P.eta @ a + (P.q @ qc if P.q is not None else 0.0)
+                v = _real_times(P.eta, a) + (P.q @ qc if P.q is not None else 0.0)
             else:
                 op = {"load": r.post.load_ops, "probe": r.post.probe_ops,
                       "wprobe": r.post.wall_probe_ops, "fs": r.post.fs_ops,
@@ -121,6 +121,17 @@ class TankResponse:
         amplitude [m, rad], body axes about CO."""
         Qm = self.q_hat(omega)
         return self.T_b @ self.apply("load", self.component_amplitudes(omega, Qm))
+
+
+def _real_times(M: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """M @ a of a real matrix M (n × m) and a complex a (m × k) as one real product with
+    [Re a, Im a] (m × 2k): numpy's own product would first copy M to complex, at every frequency
+    (the free-surface projection of the baseline tank is 1 785 × 473: 15 ms → 7 ms a call)."""
+    if not np.iscomplexobj(a):
+        return M @ a
+    k = a.shape[-1]
+    v = M @ np.concatenate([a.real, a.imag], axis=-1)
+    return v[..., :k] + 1j * v[..., k:]
 
 
 def _direct_solve(fe, stepper, omega, F):
@@ -164,9 +175,11 @@ def ship_impedance(p, omega: float) -> np.ndarray:
 
 
 def _solve_free(Z, F, free):
+    """X of Z X = F on the free DOFs, 0 on the others: Z (6 × 6), F (6,) or (nβ, 6) — every
+    heading's right-hand side in one solve."""
     X = np.zeros(F.shape, complex)
     f = np.asarray(free, bool)
-    X[f] = np.linalg.solve(Z[np.ix_(f, f)], F[f])
+    X[..., f] = np.linalg.solve(Z[np.ix_(f, f)], F[..., f].T).T
     return X
 
 
@@ -229,9 +242,8 @@ def coupled_raos(setup, omega, headings, natural: bool = True) -> RAOResult:
             F = np.zeros((nb, 6), complex)
         Zc = ship_impedance(p_dry, wi) - sum(t.load(wi) for t in resp)
         Zf = ship_impedance(p_frozen, wi)
-        for j in range(nb):
-            Xc[i, j] = _solve_free(Zc, F[j], free)
-            Xf[i, j] = _solve_free(Zf, F[j], free)
+        Xc[i] = _solve_free(Zc, F, free)
+        Xf[i] = _solve_free(Zf, F, free)
         for t in resp:
             Qm = t.q_hat(wi) @ Xc[i].T  # 6 × nβ
             amps = t.component_amplitudes(wi, Qm)
