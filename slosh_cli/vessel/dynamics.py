@@ -99,12 +99,21 @@ class VesselParams:
 
 # --------------------------------------------------------------------------- construction
 def interp_matrix(omega, table, w) -> np.ndarray:
-    """Linear interpolation of a (nω, 6, 6) table at ``w`` (scalar) [rad/s], clamped."""
-    t = np.asarray(table)
-    out = np.empty(t.shape[1:])
-    flat = t.reshape(t.shape[0], -1)
-    out.reshape(-1)[:] = [np.interp(w, omega, flat[:, k]) for k in range(flat.shape[1])]
-    return out
+    """Linear interpolation of a (nω, …) table at ``w`` (scalar) [rad/s] over the increasing
+    frequencies ``omega`` (nω,), clamped to the first and last entries: every entry at once,
+    by numpy's own formula for ``np.interp`` (the bracket j with ω_j ≤ w < ω_{j+1}, then
+    (t_{j+1} − t_j)/(ω_{j+1} − ω_j) (w − ω_j) + t_j), which it takes one entry at a time."""
+    t = np.asarray(table, float)
+    xp = np.asarray(omega, float)
+    if np.isnan(w):
+        return np.full(t.shape[1:], np.nan)
+    if not w > xp[0]:
+        return t[0].copy()
+    if not w < xp[-1]:
+        return t[-1].copy()
+    j = int(np.searchsorted(xp, w, side="right")) - 1
+    slope = (t[j + 1] - t[j]) / (xp[j + 1] - xp[j])
+    return slope * (w - xp[j]) + t[j]
 
 
 def natural_frequency(db, dof: int, M_RB=None, C=None, tol: float = 1e-10) -> float:

@@ -15,6 +15,7 @@ from scipy.interpolate import CubicSpline
 from slosh_cli.kernels.compiled import nonlinear_function
 from slosh_cli.kernels.step import Kernel, StepLoads
 from slosh_cli.vessel.dynamics import (
+    interp_matrix,
     linear_system,
     nonlinear_input,
     params_from_database,
@@ -353,3 +354,15 @@ def test_coriolis_centripetal_terms_do_no_work_and_are_fossens_for_a_diagonal_in
         (m[1] - m[0]) * u * v + (m[4] - m[3]) * pp * q,
     ])  # fmt: skip
     np.testing.assert_allclose(coriolis_force(np.diag(m), nu), want, rtol=1e-14, atol=1e-14)
+
+
+def test_consistency_interp_matrix_is_np_interp_entry_by_entry():
+    """The whole-table interpolation of A(ω), B(ω) is numpy's np.interp of each entry, bit for
+    bit: inside, at every tabulated frequency, below and above the table (clamped), NaN."""
+    rng = np.random.default_rng(1)
+    omega = np.sort(rng.uniform(0.1, 3.0, 40))
+    table = rng.standard_normal((40, 6, 6)) * 1e7
+    flat = table.reshape(40, -1)
+    for w in [*rng.uniform(0.0, 3.5, 300), *omega, omega[0] - 1.0, omega[-1] + 1.0, np.nan]:
+        want = np.array([np.interp(w, omega, flat[:, k]) for k in range(36)]).reshape(6, 6)
+        np.testing.assert_array_equal(interp_matrix(omega, table, w), want, err_msg=str(w))
