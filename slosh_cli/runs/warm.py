@@ -179,6 +179,16 @@ GROUPS = {
 ENTRY_POINTS = (compiled.march_steps, nonlinear_coupled.march_mixed, nonlinear_tank.advance)
 
 
+def _cache_index(kernel) -> dict:
+    """numba's cache index of ``kernel`` for its source as it is now ({signature key: data
+    file}); empty when there is none, when it is stale, without numba (a plain function) or for
+    an index numba cannot read."""
+    try:
+        return kernel._cache._cache_file._load_index()
+    except Exception:  # noqa: BLE001 - no numba, or a cache of another numba: no index
+        return {}
+
+
 def cache_is_warm(kernels=ENTRY_POINTS) -> bool:
     """Whether numba's disk cache holds machine code of every one of ``kernels`` for its source
     as it is now: an index file whose source stamp (the module's modification time and size) is
@@ -186,13 +196,7 @@ def cache_is_warm(kernels=ENTRY_POINTS) -> bool:
     so loads the kernels instead of compiling them, and several such processes started at once
     race for nothing (a sweep's workers need no warm-up run before them). False without numba
     (the numpy loops: nothing to compile) and for a cache numba cannot read."""
-    for k in kernels:
-        try:
-            if not k._cache._cache_file._load_index():
-                return False
-        except Exception:  # noqa: BLE001 - no numba, or a cache of another numba: not warm
-            return False
-    return True
+    return all(_cache_index(k) for k in kernels)
 
 
 def load_cached(kernels=ENTRY_POINTS) -> int:
@@ -204,14 +208,13 @@ def load_cached(kernels=ENTRY_POINTS) -> int:
     number of signatures loaded; 0 with a cold cache or without numba."""
     n = 0
     for k in kernels:
-        try:
-            cache, codegen = k._cache, k.targetctx.codegen()
-            for key in cache._cache_file._load_index():
-                if cache._index_key(key[0], codegen) == key:
+        for key in _cache_index(k):
+            try:
+                if k._cache._index_key(key[0], k.targetctx.codegen()) == key:
                     k.compile(key[0])  # found in the cache: loaded, not compiled
                     n += 1
-        except Exception:  # noqa: BLE001 - no numba, or a cache of another numba: nothing loaded
-            continue
+            except Exception:  # noqa: BLE001 - a cache of another numba: not loaded
+                continue
     return n
 
 
