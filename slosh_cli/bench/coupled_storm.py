@@ -25,6 +25,7 @@ the tank set-up cache (:mod:`slosh_cli.tank.cache`) in a folder of the benchmark
 
 from __future__ import annotations
 
+import gc
 import json
 import os
 import subprocess
@@ -79,6 +80,8 @@ def _child(spec: str) -> None:
     print(json.dumps({"inner_wall_s": wall, "rss_mib": ru.ru_maxrss / 1024.0,
                       "cpu_s": ru.ru_utime + ru.ru_stime, "path": str(path),
                       "marks": marks}))  # fmt: skip
+    # the process then ends as the `slosh` executable's does (slosh_cli.cli.run): heap frozen
+    gc.freeze()
 
 
 #: the DP system of the kinds ``dp`` and ``all`` (:mod:`slosh_cli.bench.storm_kinds`)

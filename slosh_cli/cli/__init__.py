@@ -12,6 +12,7 @@ fails with an error naming the module (exit 1), instead of vanishing.
 from __future__ import annotations
 
 import errno
+import gc
 import importlib
 import os
 import sys
@@ -230,10 +231,17 @@ def _impossible_name(exc: BaseException) -> str | None:
 def run() -> None:
     """Console-script entry point (``slosh``). A result file HDF5 could not close (a disk that
     filled up inside its write: :func:`slosh_cli.io.hdf5.unclosed`) would crash the library's
-    clean-up at exit: the process then ends without it, keeping the exit code."""
+    clean-up at exit: the process then ends without it, keeping the exit code.
+
+    Any other command ends with the collector's heap frozen (``gc.freeze``): the interpreter's
+    tear-down of its modules otherwise runs the cycle collector over every object the library
+    and numba's loaded kernels hold, 0.4–0.7 s of every command (docs/performance.md "The end
+    of a process"); the exit handlers, the joins of threads and the flushes of files run as
+    before."""
     code = main()
     if unclosed():
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(code)
+    gc.freeze()
     sys.exit(code)

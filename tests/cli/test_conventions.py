@@ -78,6 +78,27 @@ def test_exit_codes_through_the_executable(tmp_path):
     assert r.returncode == 0 and "ok: 'conv' is a valid case" in r.stdout
 
 
+def test_the_executable_ends_with_the_heap_frozen_and_its_exit_handlers_run(tmp_path):
+    """The console entry point (``cli.run``) freezes the collector's heap before it exits, so
+    that the interpreter's tear-down does not collect every object of the library and of the
+    loaded kernels (docs/performance.md "The end of a process"); it keeps the command's exit
+    code, runs the exit handlers and flushes what was printed."""
+    code = (
+        "import atexit, gc, sys\n"
+        "from slosh_cli import cli\n"
+        "atexit.register(lambda: print('frozen', gc.get_freeze_count() > 0, flush=True))\n"
+        f"sys.argv = ['slosh', 'check', {str(write(tmp_path))!r}]\n"
+        "cli.run()\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=ENV,
+                       timeout=120)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert "ok: 'conv' is a valid case" in r.stdout and r.stdout.rstrip().endswith("frozen True")
+    bad = subprocess.run([sys.executable, "-c", code.replace("case.yaml", "nope.yaml")],
+                         capture_output=True, text=True, env=ENV, timeout=120)  # fmt: skip
+    assert bad.returncode == 2 and "case file not found" in bad.stderr
+
+
 def test_unexpected_errors_are_one_line_unless_debug(tmp_path, capsys, monkeypatch):
     """An error that is neither bad input nor a failed simulation: exit 1, one line naming the
     exception and the hint; with --debug (anywhere on the line) or SLOSH_DEBUG=1 the full
