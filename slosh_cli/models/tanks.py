@@ -15,7 +15,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from slosh_cli.errors import SloshInputError
+from slosh_cli.fem import linalg
 from slosh_cli.fem.eigen import natural_modes
+from slosh_cli.kernels import direct_newmark
 from slosh_cli.kernels.direct_newmark import Newmark, StaticSolver, volume_weights
 from slosh_cli.kernels.modal_newmark import ModalNewmark, ModalState
 from slosh_cli.kernels.tank_march import particle_acceleration
@@ -23,7 +25,7 @@ from slosh_cli.kernels.tank_run import TankRun
 from slosh_cli.mesh.estimate import check_case as check_sizes
 from slosh_cli.tank import modal as tank_modal
 from slosh_cli.tank import response as rsp
-from slosh_cli.tank.cache import build_modal_cached
+from slosh_cli.tank.cache import arrays_cached, build_modal_cached
 from slosh_cli.tank.damping import VISCOSITY, mode_damping
 from slosh_cli.tank.modes import nth_sloshing_mode
 from slosh_cli.tank.motion import PrescribedMotion, Still, motion_of
@@ -292,7 +294,7 @@ def _prepare_rigid(model, motion, dt, comps, post, q0):
     for ci, c in enumerate(comps):
         fe = c.fe
         B = np.asarray(fe.B.toarray() if hasattr(fe.B, "toarray") else fe.B, dtype=float)
-        X = StaticSolver(fe.K, volume_weights(fe), model.mesh.grid[fe.dofs]).solve(B)
+        X = _static_solution(fe, model.mesh.grid[fe.dofs], B)
         ops = {"fs": post.fs_ops[ci], "probe": post.probe_ops[ci], "wall": post.wall_ops[ci],
                "load": post.load_ops[ci], "wprobe": post.wall_probe_ops[ci]}  # fmt: skip
         proj = {name: tank_modal.Projection(np.zeros((op.shape[0], 0)), np.asarray(op @ X))
@@ -309,6 +311,16 @@ def _prepare_rigid(model, motion, dt, comps, post, q0):
         projections.append(proj)
     return TankRun(model, motion, comps, post, steppers, states, solver="modal",
                    projections=projections)  # fmt: skip
+
+
+def _static_solution(fe, grid, B: np.ndarray) -> np.ndarray:
+    """X = K⁺ B (n × 6) of :func:`_prepare_rigid`, through the set-up cache (keyed by K, the
+    constraint's weights, the ordering and B; :func:`slosh_cli.tank.cache.arrays_cached`): the
+    factorization took 1.3 s of every run with the 5 × 10 × 6 m tank of the kinds bench."""
+    w = volume_weights(fe)
+    got = arrays_cached("static-solution", lambda: {"X": StaticSolver(fe.K, w, grid).solve(B)},
+                        fe.K, w, grid, B, sources=(direct_newmark, linalg))  # fmt: skip
+    return np.asarray(got["X"], float)
 
 
 def _size(fe) -> float:

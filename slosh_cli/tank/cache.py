@@ -268,6 +268,40 @@ _CODECS = {
 }
 
 
+def arrays_cached(name: str, compute, *parts, sources=()) -> dict:
+    """The named arrays (a dict) that ``compute()`` returns, through the cache (kind "arrays"):
+    the stored ones when the key is there, else computed and stored. The key is a hash of
+    ``name``, of every one of ``parts`` (arrays and sparse matrices by content; numbers, text
+    and None by their repr) and of the source of the modules ``sources`` (the code that
+    computes them), so a change of any input or of that code never reads an old entry. With the
+    cache off: ``compute()``. The set-up figures of the tanks that are not modal models — the
+    static solution of a closed full tank, the liquid's volume moments, the Bessel-zero table
+    of the viscous damping — come back through it (docs/performance.md "Set-up of every kind of
+    tank")."""
+    folder = cache_dir()
+    if folder is None:
+        return compute()
+    h = hashlib.blake2b(digest_size=20)
+    h.update(f"slosh-arrays-{FORMAT}-{name}".encode())
+    for mod in sources:
+        h.update(Path(mod.__file__).read_bytes())
+    for part in parts:
+        if sp.issparse(part):
+            _feed_matrix(h, part)
+        elif isinstance(part, np.ndarray):
+            _feed_array(h, part)
+        else:
+            h.update(repr(part).encode())
+        h.update(b"|")
+    key = h.hexdigest()
+    got = load(key, folder, "arrays")
+    if got is not None:
+        return got
+    out = compute()
+    store(key, out, folder, "arrays")
+    return out
+
+
 def assemble_cached(tm, rho: float, sound_speed: float, g: float,
                     harmonic: int | None = None) -> FEModel:  # fmt: skip
     """The FE model of the tank mesh ``tm``: :func:`slosh_cli.fem.assembly.assemble_3d` (3D,

@@ -32,8 +32,13 @@ estimate, exact for boxes and upright cylinders.
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
+import scipy
 from scipy.special import jnp_zeros, jv
+
+from slosh_cli.tank.cache import arrays_cached
 
 #: Default kinematic viscosity [m²/s] of ``tanks[i].liquid.kind``: fresh water at 20 °C
 #: (1.00e-6; ITTC 2011, 7.5-02-01-03), a light crude or fuel oil at 20 °C (1.0e-5; crude oils
@@ -99,6 +104,25 @@ def _wavenumber(omega, h, g):
     return k
 
 
+def _bessel_table() -> tuple[np.ndarray, np.ndarray]:
+    """(m, j'_{m,s}): the first ``_N_SEARCH`` zeros of J'_m for m = 0 … ``_N_SEARCH`` − 1
+    (scipy.special.jnp_zeros: 0.3 s), through the set-up cache
+    (:func:`slosh_cli.tank.cache.arrays_cached`, keyed by the count, scipy's version and this
+    module's source)."""
+
+    def compute():
+        ms, krs = [], []
+        for m in range(_N_SEARCH):
+            roots = jnp_zeros(m, _N_SEARCH)
+            ms += [m] * len(roots)
+            krs += list(roots)
+        return {"m": np.array(ms, float), "kr": np.array(krs, float)}
+
+    got = arrays_cached("bessel-jnp-zeros", compute, _N_SEARCH, scipy.__version__,
+                        sources=(sys.modules[__name__],))  # fmt: skip
+    return np.asarray(got["m"], float), np.asarray(got["kr"], float)
+
+
 def mode_damping(shape, properties, omega, nu, g):
     """ζ_k [-] of the sloshing modes of natural frequencies ``omega`` (n,) [rad/s] of a tank
     (``shape`` a :mod:`slosh_cli.geometry` shape, ``properties`` its
@@ -121,12 +145,7 @@ def mode_damping(shape, properties, omega, nu, g):
         z = box_damping(w, nu, L, B, h, P.ravel()[j], Q.ravel()[j])
     else:
         R = float(np.sqrt(A / np.pi))
-        ms, krs = [], []
-        for m in range(_N_SEARCH):
-            roots = jnp_zeros(m, _N_SEARCH)
-            ms += [m] * len(roots)
-            krs += list(roots)
-        ms, krs = np.array(ms, float), np.array(krs)
+        ms, krs = _bessel_table()
         j = np.argmin(np.abs(krs[None, :] / R - k[:, None]), axis=1)
         z = cylinder_damping(w, nu, R, h, ms[j], krs[j])
     return np.where(w > 0, z, 0.0)

@@ -18,9 +18,11 @@ docs/conventions.md) is linear in the ship's motion, so it is a handful of const
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 
+from slosh_cli.tank.cache import arrays_cached
 from slosh_cli.tank.tank_model import TankModel
 from slosh_cli.vessel.kinematics import rigid_body_mass_matrix, skew
 
@@ -66,7 +68,24 @@ def volume_moments(model: TankModel) -> tuple[float, np.ndarray, np.ndarray]:
     """(V [m³], ∫x dV (3) [m⁴], ∫x xᵀ dV (3 × 3) [m⁵]) of the liquid mesh, tank axes (Gauss
     quadrature of order 4 on the mesh's isoparametric map, all elements at once: exact for
     straight-sided elements; tanks of revolution by the meridian integrals with
-    ∫cos²θ dθ = π)."""
+    ∫cos²θ dθ = π). Through the set-up cache, keyed by the mesh (0.2–0.4 s of quadrature on the
+    paper's tank; :func:`slosh_cli.tank.cache.arrays_cached`)."""
+    import skfem
+
+    mesh = model.mesh.mesh
+
+    def compute():
+        V, m1, m2 = _volume_moments(model)
+        return {"V": np.array(V), "m1": m1, "m2": m2}
+
+    got = arrays_cached("volume-moments", compute, type(mesh).__name__, skfem.__version__,
+                        bool(model.is_revolution), np.asarray(mesh.p, float),
+                        np.asarray(mesh.t, np.int64), sources=(sys.modules[__name__],))  # fmt: skip
+    return float(got["V"]), np.asarray(got["m1"], float), np.asarray(got["m2"], float)
+
+
+def _volume_moments(model: TankModel) -> tuple[float, np.ndarray, np.ndarray]:
+    """:func:`volume_moments` by quadrature."""
     from skfem.mapping import MappingAffine, MappingIsoparametric
     from skfem.quadrature import get_quadrature
 

@@ -205,3 +205,89 @@ def test_a_corrupt_fe_entry_is_reassembled_and_replaced(tmp_path, monkeypatch):
     _same_fe(cache.assemble_cached(tm, 900.0, float("inf"), 9.81),
              assemble_3d(tm, 900.0, float("inf"), 9.81))  # fmt: skip
     assert cache.load(entry.stem, tmp_path, "fe") is not None  # replaced by a readable entry
+
+
+# --------------------------------------------------------------------------- named arrays
+def test_named_arrays_miss_then_hit_bit_for_bit(folder):
+    """arrays_cached computes once, stores the arrays under the hash of its inputs, and gives
+    them back bit for bit on the next call (the function is not called again)."""
+    calls = []
+    K = sp.random(30, 30, density=0.2, random_state=1, format="csr")
+    x = np.random.default_rng(2).standard_normal((30, 6))
+
+    def compute():
+        calls.append(1)
+        return {"X": K @ x, "n": np.array(3)}
+
+    first = cache.arrays_cached("t", compute, K, x, 1.5, None)
+    second = cache.arrays_cached("t", compute, K, x, 1.5, None)
+    assert len(calls) == 1 and len(list((folder / "arrays").glob("*.npz"))) == 1
+    assert np.array_equal(second["X"], K @ x) and int(second["n"]) == 3
+    assert np.array_equal(first["X"], second["X"])
+
+
+def test_the_key_of_named_arrays_follows_every_input_and_the_source(folder):
+    """Another name, array entry, sparse entry, number, None against a value, or module source
+    is another entry: each of those calls computes anew."""
+    import slosh_cli.tank.damping as damping
+    import slosh_cli.tank.interface as interface
+
+    K = sp.identity(4, format="csr")
+    x = np.arange(4.0)
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return {"v": np.array(float(len(calls)))}
+
+    base = ("t", compute, K, x, 1.0, None)
+    cache.arrays_cached(*base, sources=(damping,))
+    variants = [
+        ("u", compute, K, x, 1.0, None),
+        ("t", compute, 2 * K, x, 1.0, None),
+        ("t", compute, K, x + 1e-12, 1.0, None),
+        ("t", compute, K, x, 1.0 + 1e-15, None),
+        ("t", compute, K, x, 1.0, 0.0),
+    ]
+    for v in variants:
+        cache.arrays_cached(*v, sources=(damping,))
+    cache.arrays_cached(*base, sources=(interface,))
+    assert len(calls) == 2 + len(variants)
+    assert float(cache.arrays_cached(*base, sources=(damping,))["v"]) == 1.0  # still there
+
+
+def test_named_arrays_with_the_cache_off_are_computed_every_time(tmp_path, monkeypatch):
+    monkeypatch.setenv("SLOSH_CACHE_DIR", "off")
+    monkeypatch.chdir(tmp_path)
+    calls = []
+    for _ in range(2):
+        cache.arrays_cached("t", lambda: calls.append(1) or {"a": np.zeros(2)}, 1)
+    assert len(calls) == 2 and list(tmp_path.iterdir()) == []
+
+
+def test_the_cached_set_up_figures_are_the_computed_ones(folder):
+    """The three users of arrays_cached give, on a hit, exactly what their computation gives:
+    the liquid's volume moments (quadrature), the Bessel-zero table of the viscous damping
+    (scipy.special.jnp_zeros) and the static solution X = K⁺ B of a closed full tank (one
+    StaticSolver factorization)."""
+    from scipy.special import jnp_zeros
+
+    from slosh_cli.kernels.direct_newmark import StaticSolver, volume_weights
+    from slosh_cli.models.tanks import _static_solution
+    from slosh_cli.tank import damping, interface
+
+    t = tank(dict(type="rectangular", length=1.0, width=0.6, height=0.5), 1.0, 0.1)
+    for _ in range(2):  # miss, then hit
+        got = interface.volume_moments(t)
+        table = damping._bessel_table()
+        fe = t.fe[None]
+        grid = t.mesh.grid[fe.dofs]
+        B = np.asarray(fe.B.toarray() if hasattr(fe.B, "toarray") else fe.B, float)
+        X = _static_solution(fe, grid, B)
+    ref = interface._volume_moments(t)
+    assert got[0] == ref[0] and np.array_equal(got[1], ref[1]) and np.array_equal(got[2], ref[2])
+    m = np.repeat(np.arange(damping._N_SEARCH), damping._N_SEARCH)
+    kr = np.concatenate([jnp_zeros(k, damping._N_SEARCH) for k in range(damping._N_SEARCH)])
+    assert np.array_equal(table[0], m) and np.array_equal(table[1], kr)
+    assert np.array_equal(X, StaticSolver(fe.K, volume_weights(fe), grid).solve(B))
+    assert len(list((folder / "arrays").glob("*.npz"))) == 3
