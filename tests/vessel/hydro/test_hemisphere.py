@@ -54,14 +54,20 @@ def mu_lambda(db, omega):
     return db.added_mass[:, 2, 2] / m0, db.radiation_damping[:, 2, 2] / (m0 * omega)
 
 
-def test_hemisphere_heave_hulme_1982(tmp_path):
-    """h = a/10: 1 024 hull + 640 lid panels. Measured μ +1.8 … +2.9 %, λ +0.7 … +2.9 %."""
-    pick = [1, 3, 5, 7, 8]  # K = 0.2, 0.6, 1.0, 2.0, 3.0
-    db, omega = hemisphere_db(tmp_path, 0.1 * A, K_ALL[pick])
+@pytest.fixture(scope="module")
+def fine(tmp_path_factory):
+    """The database at h = a/10 for all nine K of Table 1 (one BEM run for both tests)."""
+    return hemisphere_db(tmp_path_factory.mktemp("fine"), 0.1 * A, K_ALL)
+
+
+def test_hemisphere_heave_hulme_1982(fine):
+    """h = a/10: 1 024 hull + 640 lid panels, all nine K. Measured μ +1.8 … +2.9 %, λ +0.7 …
+    +2.9 %."""
+    db, omega = fine
     assert db.attrs["n_panels"] == 1024
     mu, lam = mu_lambda(db, omega)
-    assert mu == pytest.approx(MU_ALL[pick], rel=0.05)
-    assert lam == pytest.approx(LAMBDA_ALL[pick], rel=0.05)
+    assert mu == pytest.approx(MU_ALL, rel=0.05)
+    assert lam == pytest.approx(LAMBDA_ALL, rel=0.05)
     m0 = RHO * 2.0 / 3.0 * math.pi * A**3
     assert db.added_mass_inf[2, 2] / m0 == pytest.approx(0.5, rel=0.05)
     # hydrostatics of the panelled sphere (inscribed polyhedron: ∇ 0.4 % low)
@@ -73,17 +79,15 @@ def test_hemisphere_heave_hulme_1982(tmp_path):
 
 
 @pytest.mark.slow
-def test_hemisphere_heave_hulme_1982_converges(tmp_path):
+def test_hemisphere_heave_hulme_1982_converges(tmp_path, fine):
     """All nine K of Table 1 on two meshes, h = 0.15 a (462 hull panels) and 0.1 a (1 024): the
     error falls with h at every K (first order), and the Richardson extrapolation for order one,
     (1.5 X(0.1 a) − X(0.15 a)) / 0.5, is within 1 % of μ and 2 % of λ (measured μ +0.29 … +0.63 %,
     λ −1.5 … +0.63 %, the largest at K = 3 by the irregular frequency the lid removes). It
     replaces one run at h = 0.07 a (2 070 panels, within 2.5 %) at a sixth of its time."""
-    (tmp_path / "c").mkdir()
-    (tmp_path / "f").mkdir()
-    coarse = mu_lambda(*hemisphere_db(tmp_path / "c", 0.15 * A, K_ALL))
-    fine = mu_lambda(*hemisphere_db(tmp_path / "f", 0.1 * A, K_ALL))
-    for c, f, ref, tol in zip(coarse, fine, (MU_ALL, LAMBDA_ALL), (0.01, 0.02), strict=True):
+    coarse = mu_lambda(*hemisphere_db(tmp_path, 0.15 * A, K_ALL))
+    for c, f, ref, tol in zip(coarse, mu_lambda(*fine), (MU_ALL, LAMBDA_ALL), (0.01, 0.02),
+                              strict=True):  # fmt: skip
         assert np.all(np.abs(f / ref - 1) < np.abs(c / ref - 1))
         ext = (1.5 * f - c) / 0.5
         assert ext == pytest.approx(ref, rel=tol)
