@@ -213,21 +213,3 @@ def test_consistency_compiled_dp_loop_with_its_lp_equals_the_numpy_loop(monkeypa
               "eta_hat", "bias_hat"):  # fmt: skip
         a, b = np.asarray(fast[k]), np.asarray(ref[k])
         assert np.max(np.abs(a - b)) <= 1e-10 * np.max(np.abs(b)), k
-
-
-@pytest.mark.slow
-def test_consistency_the_paused_loop_still_equals_the_numpy_loop(monkeypatch):
-    """The compiled loop's fallback (the linear program off: it pauses for HiGHS, as when the
-    compiled program fails) against the numpy loop, on the saturating run of
-    tests/kernels/test_compiled.py (rtol 1e-10)."""
-    from slosh_cli.kernels.closed_loop import DPControl
-    from slosh_cli.runs.coupled import simulate_coupled
-    from tests.kernels.test_compiled import FAR, UNITS, _dp_case, _same
-
-    monkeypatch.setattr(DPControl, "compiled_lp", False)
-    case = _dp_case([], {"units": UNITS, "dp": FAR})
-    ref = simulate_coupled(case, compiled=False)
-    fast = simulate_coupled(case, compiled=True)
-    for k in ("eta", "nu", "tau_allocated", "thrust", "angle"):
-        _same(ref[k], fast[k], rtol=1e-10)
-    assert np.abs(ref["tau_allocated"] - ref["tau_command"]).max() > 1e4

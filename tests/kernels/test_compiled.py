@@ -8,6 +8,8 @@ wave loads, coupled and uncoupled."""
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -104,6 +106,13 @@ DP_RUNS = [  # (tanks, thrusters, whether the allocation saturates)
 ]
 
 
+@functools.cache
+def _numpy_reference(i: int) -> dict:
+    """The numpy loop's run of ``DP_RUNS[i]`` (the reference of two tests: made once)."""
+    tanks, thrusters, _ = DP_RUNS[i]
+    return simulate_coupled(_dp_case(tanks, thrusters), compiled=False)
+
+
 @pytest.mark.parametrize(
     "tanks, thrusters, saturates",
     DP_RUNS,
@@ -113,7 +122,7 @@ def test_consistency_compiled_dp_loop_equals_the_numpy_loop(tanks, thrusters, sa
     """The DP loop (reference model, observer, PID with anti-windup, allocation with its
     saturation, actuator lags and rate limits) in the compiled step against DPControl in the
     numpy loop (rtol 1e-10)."""
-    ref = simulate_coupled(_dp_case(tanks, thrusters), compiled=False)
+    ref = _numpy_reference(DP_RUNS.index((tanks, thrusters, saturates)))
     fast = simulate_coupled(_dp_case(tanks, thrusters), compiled=True)
     keys = ("eta", "nu", "nu_dot", "tau_tanks", "tau_command", "tau_allocated", "tau_delivered",
             "eta_ref", "eta_hat", "nu_hat", "bias_hat", "thrust", "angle",
@@ -125,3 +134,18 @@ def test_consistency_compiled_dp_loop_equals_the_numpy_loop(tanks, thrusters, sa
     for name in ref["tanks"]:
         for k, v in ref["tanks"][name].items():
             _same(v, fast["tanks"][name][k], rtol=1e-10)
+
+
+@pytest.mark.slow
+def test_consistency_the_paused_loop_still_equals_the_numpy_loop(monkeypatch):
+    """The compiled loop's fallback (its linear program off: it pauses for HiGHS, as when the
+    compiled program fails) against the numpy loop, on the saturating run above (rtol 1e-10)."""
+    from slosh_cli.kernels.closed_loop import DPControl
+
+    tanks, thrusters, _ = DP_RUNS[0]
+    ref = _numpy_reference(0)
+    monkeypatch.setattr(DPControl, "compiled_lp", False)
+    fast = simulate_coupled(_dp_case(tanks, thrusters), compiled=True)
+    for k in ("eta", "nu", "tau_allocated", "thrust", "angle"):
+        _same(ref[k], fast[k], rtol=1e-10)
+    assert np.abs(ref["tau_allocated"] - ref["tau_command"]).max() > 1e4
