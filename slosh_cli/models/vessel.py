@@ -7,9 +7,7 @@ drift, wind, current with the start-up ramp) and the peak frequency of its sea.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import math
-from pathlib import Path
 
 import numpy as np
 
@@ -39,23 +37,18 @@ def memory_fit(db) -> MemoryModel:
     ≈ 1.5 s for supply80: its passivity rounds), kept in the set-up cache
     (:mod:`slosh_cli.tank.cache`, kind "arrays") under a hash of the database's ω, A, B, A∞ and
     the source of :mod:`slosh_cli.vessel.memory`: a sweep of memory runs fits once. A hit is
-    bit for bit the computed fit."""
-    h = hashlib.blake2b(digest_size=20)
-    h.update(b"slosh-memory-fit-1")
-    h.update(Path(memory_module.__file__).read_bytes())
-    for a in (db.omega, db.added_mass, db.radiation_damping, db.added_mass_inf):
-        a = np.ascontiguousarray(a, dtype=float)
-        h.update(str(a.shape).encode())
-        h.update(a.tobytes())
-    key = h.hexdigest()
-    got = tank_cache.load(key, kind="arrays")
-    if got is not None and set(got) == {"omega_k", "zeta_k", "b", "c"}:
-        return MemoryModel(got["omega_k"], got["zeta_k"], got["b"], got["c"])
-    mem = memory_module.fit_memory(db.omega, db.added_mass, db.radiation_damping,
-                                   db.added_mass_inf)  # fmt: skip
-    tank_cache.store(key, {"omega_k": mem.omega_k, "zeta_k": mem.zeta_k, "b": mem.b, "c": mem.c},
-                     kind="arrays")  # fmt: skip
-    return mem
+    bit for bit the computed fit (:func:`slosh_cli.tank.cache.arrays_cached`)."""
+
+    def compute():
+        mem = memory_module.fit_memory(db.omega, db.added_mass, db.radiation_damping,
+                                       db.added_mass_inf)  # fmt: skip
+        return {"omega_k": mem.omega_k, "zeta_k": mem.zeta_k, "b": mem.b, "c": mem.c}
+
+    tables = (db.omega, db.added_mass, db.radiation_damping, db.added_mass_inf)
+    got = tank_cache.arrays_cached("memory-fit", compute,
+                                   *(np.asarray(a, dtype=float) for a in tables),
+                                   sources=(memory_module,))  # fmt: skip
+    return MemoryModel(got["omega_k"], got["zeta_k"], got["b"], got["c"])
 
 
 def params_from_case(case, *, omega_peak: float | None = None) -> VesselParams:
