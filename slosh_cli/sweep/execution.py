@@ -409,14 +409,30 @@ def _die_with_parent(main_pid: int) -> None:
     threading.Thread(target=watch, daemon=True, name="slosh-sweep-parent-watch").start()
 
 
-def _worker_main(conn, main_pid: int) -> None:
-    """A local worker: receive tasks, run them (:func:`execute`), send the records."""
+def _cores() -> int:
+    """The processors this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def _pipelines(n_workers: int, cores: int) -> bool:
+    """Whether each of ``n_workers`` local workers on ``cores`` processors pipelines a case's
+    march and its outputs on two threads (:data:`slosh_cli.kernels.step.PIPELINE`): only when
+    two threads per worker fit on the cores; otherwise the workers share them, and each case
+    runs its march and outputs on one core, one after the other (docs/performance.md
+    "Sweeps")."""
+    return 2 * n_workers <= cores
+
+
+def _worker_main(conn, main_pid: int, pipeline: bool = False) -> None:
+    """A local worker: receive tasks, run them (:func:`execute`), send the records;
+    ``pipeline``: :func:`_pipelines`."""
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides; it sends SIGTERM
     _die_with_parent(main_pid)
-    # the workers share the cores: a case's march and its outputs on one core, one after the
-    # other (not pipelined on two; docs/performance.md "Sweeps")
-    kernel_step.PIPELINE = False
+    kernel_step.PIPELINE = pipeline
 
     conn.send(("ready", os.getpid()))
     with interrupts.handled(on_abort=lambda reason: abort_active(reason)):
@@ -438,12 +454,11 @@ def _worker_main(conn, main_pid: int) -> None:
 
 
 class _Worker:
-    def __init__(self, ctx, main_pid: int):
+    def __init__(self, ctx, main_pid: int, pipeline: bool = False):
         parent, child = ctx.Pipe(duplex=True)
         self.conn = parent
-        self.proc = ctx.Process(
-            target=_worker_main, args=(child, main_pid), daemon=True, name="slosh-sweep-worker"
-        )
+        self.proc = ctx.Process(target=_worker_main, args=(child, main_pid, pipeline),
+                                daemon=True, name="slosh-sweep-worker")  # fmt: skip
         with one_thread_each():
             self.proc.start()
         child.close()
@@ -472,11 +487,12 @@ def run_local(
     queue = deque(tasks)
     pool: list[_Worker] = []
     n_workers = max(1, min(workers, len(tasks)))
+    pipeline = _pipelines(n_workers, _cores())
     failed_starts = 0
     try:
         while queue or any(w.task is not None for w in pool):
             while queue and len(pool) < n_workers:
-                pool.append(_Worker(ctx, main_pid))
+                pool.append(_Worker(ctx, main_pid, pipeline))
             for w in pool:
                 if w.ready and w.task is None and queue:
                     w.task = queue.popleft()

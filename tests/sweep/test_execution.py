@@ -327,3 +327,45 @@ def test_the_warm_up_runs_only_on_a_cold_kernel_cache(tmp_path, monkeypatch):
     assert ex.warm_up(tasks) == {}
     monkeypatch.setattr(ex, "cache_is_warm", lambda: False)
     assert set(ex.warm_up(tasks)) == {tasks[0]["kind"]}
+
+
+def test_a_worker_pipelines_its_cases_only_when_two_threads_each_fit_on_the_cores(monkeypatch):
+    """A local worker runs a case's march and its outputs on two threads (kernels.step.PIPELINE)
+    only when 2 × workers ≤ cores — one worker on two cores uses both —, else on one core one
+    after the other; run_local gives every worker the flag for its pool."""
+    from slosh_cli.kernels import step as kernel_step
+    from slosh_cli.sweep import execution as ex
+
+    for n, cores, want in ((1, 2, True), (2, 2, False), (2, 4, True), (3, 4, False), (1, 1, False)):
+        assert ex._pipelines(n, cores) is want, (n, cores)
+
+    class Conn:  # the parent's end: no task, the worker returns
+        def send(self, msg):
+            pass
+
+        def recv(self):
+            return None
+
+    # the test process keeps its own signal handlers and its parent's death signal
+    monkeypatch.setattr(signal, "signal", lambda *a: None)
+    monkeypatch.setattr(ex, "_die_with_parent", lambda pid: None)
+    for flag in (False, True):
+        monkeypatch.setattr(kernel_step, "PIPELINE", not flag)
+        ex._worker_main(Conn(), os.getpid(), flag)
+        assert kernel_step.PIPELINE is flag
+
+    made = []
+
+    class Stop(Exception):
+        pass
+
+    def worker(ctx, main_pid, pipeline=False):
+        made.append(pipeline)
+        raise Stop
+
+    monkeypatch.setattr(ex, "_Worker", worker)
+    for cores, want in ((2, True), (1, False)):
+        monkeypatch.setattr(ex, "_cores", lambda c=cores: c)
+        with pytest.raises(Stop):
+            ex.run_local([{"hash": "x"}], 4, lambda rec: None)
+        assert made[-1] is want
