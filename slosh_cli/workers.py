@@ -19,6 +19,12 @@ PRELOAD = "slosh_cli.sweep.preload"
 THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
+def cores() -> int:
+    """The processors of this machine (``os.cpu_count``): the default number of local workers,
+    and the count :func:`slosh_cli.sweep.execution._pipelines` fits two threads per worker on."""
+    return os.cpu_count() or 1
+
+
 @contextlib.contextmanager
 def one_thread_each():
     """Set the unset :data:`THREAD_VARS` to 1 in this process's environment while a worker (or

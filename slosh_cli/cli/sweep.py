@@ -32,7 +32,7 @@ from slosh_cli.layout import SWEEP_SUMMARY_H5 as SUMMARY_H5
 from slosh_cli.sweep import plan_sweep
 from slosh_cli.sweep.execution import parse_scheduler, run_sweep
 from slosh_cli.sweep.summary import warnings_report
-from slosh_cli.workers import prestart
+from slosh_cli.workers import cores, prestart
 
 
 def _progress(enabled: bool, total: int):
@@ -161,7 +161,7 @@ def sweep(
         where = (
             f"the Dask cluster at {scheduler}"
             if scheduler
-            else (f"{min(workers or _cores(), max(n_run, 1))} local worker(s)")
+            else (f"{min(workers or cores(), max(n_run, 1))} local worker(s)")
         )
         console.print(
             f"{len(cases)} case(s) ({n_points} point(s) x {spec.seeds} seed(s)): "
@@ -224,9 +224,3 @@ def sweep(
             f"(summary.csv lists them with their values):\n{lines}{more}"
         )
     typer.echo(str(folder))
-
-
-def _cores() -> int:
-    import os
-
-    return os.cpu_count() or 1

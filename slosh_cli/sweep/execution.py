@@ -94,7 +94,7 @@ from slosh_cli.runs.frequency import rao_case
 from slosh_cli.runs.warm import cache_is_warm
 from slosh_cli.sweep.summary import summarise_sweep
 from slosh_cli.workers import context as worker_context
-from slosh_cli.workers import one_thread_each
+from slosh_cli.workers import cores, one_thread_each
 
 #: Sub-folders and files of a sweep folder (module docstring).
 CASES, WORK, MANIFEST, LOG, TOKEN, LOCK = (
@@ -409,14 +409,6 @@ def _die_with_parent(main_pid: int) -> None:
     threading.Thread(target=watch, daemon=True, name="slosh-sweep-parent-watch").start()
 
 
-def _cores() -> int:
-    """The processors this process may run on."""
-    try:
-        return len(os.sched_getaffinity(0)) or 1
-    except (AttributeError, OSError):
-        return os.cpu_count() or 1
-
-
 def _pipelines(n_workers: int, cores: int) -> bool:
     """Whether each of ``n_workers`` local workers on ``cores`` processors pipelines a case's
     march and its outputs on two threads (:data:`slosh_cli.kernels.step.PIPELINE`): only when
@@ -487,7 +479,7 @@ def run_local(
     queue = deque(tasks)
     pool: list[_Worker] = []
     n_workers = max(1, min(workers, len(tasks)))
-    pipeline = _pipelines(n_workers, _cores())
+    pipeline = _pipelines(n_workers, cores())
     failed_starts = 0
     try:
         while queue or any(w.task is not None for w in pool):
@@ -811,7 +803,7 @@ def run_sweep(
             with contextlib.suppress(Exception):
                 client.close()
         raise
-    workers = workers or os.cpu_count() or 1
+    workers = workers or cores()
     with folder_lock(folder), _closing(client):
         token = prepare_folder(folder)
         write_manifest(

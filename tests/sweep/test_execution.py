@@ -365,7 +365,7 @@ def test_a_worker_pipelines_its_cases_only_when_two_threads_each_fit_on_the_core
 
     monkeypatch.setattr(ex, "_Worker", worker)
     for cores, want in ((2, True), (1, False)):
-        monkeypatch.setattr(ex, "_cores", lambda c=cores: c)
+        monkeypatch.setattr(ex, "cores", lambda c=cores: c)
         with pytest.raises(Stop):
             ex.run_local([{"hash": "x"}], 4, lambda rec: None)
         assert made[-1] is want
