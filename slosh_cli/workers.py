@@ -1,8 +1,9 @@
 """How the local worker processes of a sweep start (docs/sweep.md, "Execution"): forked from a
-server process (``forkserver``) that has imported the sweep's execution module, with one thread
-for each numerical library. A leaf of the floors (the standard library only): the ``slosh``
-executable starts the server from here before it imports the library itself
-(:func:`slosh_cli.__main__.main`), and :mod:`slosh_cli.sweep.execution` forks its workers from it.
+server process (``forkserver``) that has imported :data:`PRELOAD` (every run module and the
+kernels numba's cache holds), with one thread for each numerical library. A leaf of the floors
+(the standard library only): the ``slosh`` executable starts the server from here before it
+imports the library itself (:func:`slosh_cli.__main__.main`), and
+:mod:`slosh_cli.sweep.execution` forks its workers from it.
 """
 
 from __future__ import annotations

@@ -24,7 +24,7 @@ from slosh_cli.environment.current import current_load, relative_velocity
 from slosh_cli.environment.wind import relative_wind, wind_load
 from slosh_cli.errors import SloshDivergenceError, SloshRunError
 from slosh_cli.io.hdf5 import ResultWriter
-from slosh_cli.kernels import nonlinear_coupled
+from slosh_cli.kernels import nonlinear_coupled as nc
 from slosh_cli.kernels.closed_loop import DPControl, axis_capacity, thrust_load_history
 from slosh_cli.kernels.step import Kernel, StepLoads, _wave_columns, lf_pose, linear_step
 from slosh_cli.kernels.vessel import split_lf_wf
@@ -437,7 +437,6 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
     ``keep_states``: the linear tanks' modal states (``tank_states``, as
     :func:`simulate_coupled`) and the nonlinear tanks' β, β̇ (``nonlinear_states``) of every
     output row."""
-    nc = nonlinear_coupled
     cm = nc.cm
     setup = setup or build_coupled_nonlinear(case, base_dir)
     sim = case.simulation
