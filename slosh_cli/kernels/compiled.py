@@ -205,11 +205,14 @@ ANCHOR = 64
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def _wave_loads(t, x, y, psi, wv, w):
+def _wave_loads(t, x, y, psi, gbeta, goff, omega, k, cb, sb, a_re, a_im, grid, F_re, F_im, D,
+                ddofs, mirror, out1, out2, zc, zs, rc, rs, track, cr, ci, pq):  # fmt: skip
     """Per-step first-order and Newman drift loads (6,) each at the pose (x, y, ψ) and time t
-    (:meth:`slosh_cli.vessel.wave_loads.WaveLoadTable.at`, the reference), into ``w.w1``,
-    ``w.w2``; ``wv``: the :data:`WaveTable`, ``w`` the :data:`Work` arrays (below: out1, out2,
-    zc, zs, rc, rs, track, cr, ci, pq).
+    (:meth:`slosh_cli.vessel.wave_loads.WaveLoadTable.at`, the reference), into ``out1``,
+    ``out2``; ``gbeta`` … ``mirror``: the arrays of the :data:`WaveTable` (its ``beta`` …
+    ``mirror``), ``out1`` … ``pq``: work arrays (below). The arrays one by one, not the two
+    tuples: a call counts the references of every array it is given, in and out (≈ 20 ns
+    each; the tuples hold 43), every step.
 
     The components come grouped by direction (:func:`wave_inputs`): group g has the heading
     ``gbeta[g]`` and the components ``goff[g]`` … ``goff[g + 1]`` − 1, so the relative heading and
@@ -227,11 +230,6 @@ def _wave_loads(t, x, y, psi, wv, w):
     2e-16, against that of cos(ω t) at ω t ~ 10⁴ rad, 1e-12); the caller re-evaluates every
     :data:`ANCHOR` steps and at the start of each call. (cr, ci): work arrays, the complex
     amplitudes a_j e^{i(ω_j t − k_j·r)}; ``pq`` (4 × 6) work array of the drift sums."""
-    gbeta, goff, omega, k, cb, sb = wv.beta, wv.goff, wv.omega, wv.k, wv.cb, wv.sb
-    a_re, a_im, grid, F_re, F_im, D = wv.a_re, wv.a_im, wv.grid, wv.F_re, wv.F_im, wv.D
-    ddofs, mirror = wv.ddofs, wv.mirror
-    out1, out2, zc, zs, rc, rs, track = w.w1, w.w2, w.zc, w.zs, w.rc, w.rs, w.track
-    cr, ci, pq = w.cr, w.ci, w.pq
     ng = grid.size
     exact = track[0] == 0.0  # exact phase: the first step of a block and every ANCHOR steps
     dx, dy = x - track[1], y - track[2]
@@ -371,15 +369,16 @@ def _dot6(W, x, o, e):
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def _correct_predict(ec, vc, ac, esc, vsc, q, o, e, damped, dt, tk, out6):
+def _correct_predict(ec, vc, ac, esc, vsc, q, o, e, damped, dt, Gq, Dd, lam, two_zw, W0t, W1t, bb,
+                     c1, out6):  # fmt: skip
     """The correction of this step, η̈ = D (Γ q − λ η* − 2ζω η̇*), η = η* + βΔt² η̈,
     η̇ = η̇* + Δt/2 η̈ over modes o … e − 1, then in the same pass the predictors of the next one
     (:func:`_predict`) and their loads W0 η* (+ W1 η̇*) (:func:`_dot6`), added to ``out6``: one
     sweep of the mode arrays per step instead of three. The states η, η̇, η̈ (ec, vc, ac) and the
     predictors η*, η̇* (esc, vsc) of one column, the rigid accelerations ``q`` (6,), the modes'
-    constants from the :data:`TankModes` ``tk``."""
-    Gq, Dd, lam, two_zw, W0t, W1t = tk.Gq, tk.Dd, tk.lam, tk.two_zw, tk.W0t, tk.W1t
-    bb, c1, half = tk.bb, tk.c1, 0.5 * dt
+    constants Gq … c1 of the :data:`TankModes` (its arrays one by one, not the tuple: a call
+    counts the references of every array it is given, ≈ 20 ns each)."""
+    half = 0.5 * dt
     g0, g1, g2, g3, g4, g5 = Gq[0, o:e], Gq[1, o:e], Gq[2, o:e], Gq[3, o:e], Gq[4, o:e], Gq[5, o:e]
     w0, w1, w2 = W0t[0, o:e], W0t[1, o:e], W0t[2, o:e]
     w3, w4, w5 = W0t[3, o:e], W0t[4, o:e], W0t[5, o:e]
@@ -417,7 +416,8 @@ def _correct_predict(ec, vc, ac, esc, vsc, q, o, e, damped, dt, tk, out6):
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def _advance(esc, vsc, ec, keep_eta, q, k, o, e, dt, tk, out6, damped):
+def _advance(esc, vsc, ec, keep_eta, q, o, e, dt, Gq, W0t, W1t, Dd, lam, two_zw, bb, ng, ga, gb,
+             nw, wa, wb, out6, damped):  # fmt: skip
     """One step of the modes o … e − 1, which share their pattern of nonzero modal
     forces (``ng`` ≤ 2 rows ``ga``, ``gb`` of Γ S_c) and predictor loads (``nw`` = 0, 1 or 2 rows
     ``wa``, ``wb`` of W0, and so of W1 = −βΔt² D 2ζω C_η, the same columns of C_η scaled; a class
@@ -432,13 +432,12 @@ def _advance(esc, vsc, ec, keep_eta, q, k, o, e, dt, tk, out6, damped):
     paper's tank, 420 of the 473 modes are forced by yaw alone and load the walls in yaw alone
     (:func:`slosh_cli.tank.modal.sparsify`): 7 loads per mode instead of 17. One loop, its
     branch inside: a second copy of the loop in the other branch costs numba's reference counts
-    of the slices ≈ 0.4 µs per call (measured), more than the loop itself. Class ``k`` of the
-    :data:`TankModes` ``tk``."""
-    Gq, W0t, W1t, Dd, lam, bb = tk.Gq, tk.W0t, tk.W1t, tk.Dd, tk.lam, tk.bb
-    ng, ga, gb = tk.cls_ng[k], tk.cls_g[k, 0], tk.cls_g[k, 1]
-    nw, wa, wb = tk.cls_nw[k], tk.cls_w[k, 0], tk.cls_w[k, 1]
+    of the slices ≈ 0.4 µs per call (measured), more than the loop itself. Gq … bb: the arrays
+    of the :data:`TankModes` one by one (not the tuple, whose 26 arrays a call would count);
+    ng, (ga, gb), nw, (wa, wb): class k's ``cls_ng[k]``, ``cls_g[k]``, ``cls_nw[k]``,
+    ``cls_w[k]``."""
     ES, VS, E = esc[o:e], vsc[o:e], ec[o:e]
-    D, L, Z = Dd[o:e], lam[o:e], tk.two_zw[o:e]
+    D, L, Z = Dd[o:e], lam[o:e], two_zw[o:e]
     g0, g1 = Gq[ga, o:e], Gq[gb, o:e]
     w0, w1 = W0t[wa, o:e], W0t[wb, o:e]
     v0, v1 = W1t[wa, o:e], W1t[wb, o:e]
@@ -560,11 +559,13 @@ TankState = namedtuple("TankState", "eta v a qc_last")
 #: loads TL and probe values PR; field rows (frows, FE, FQ, ``nfield[0]`` of them); ``stats``;
 #: the DP histories DPR (:class:`slosh_cli.kernels.closed_loop.DPControl` ``rec``).
 OutputRows = namedtuple("OutputRows", "row0 X XD XW TT TWV IT TL PR frows FE FQ nfield stats DPR")
-#: The work arrays of one call of :func:`march_steps`, as its helpers see them.
-Work = namedtuple(
-    "Work",
-    "g_new wfv xe es vs t0t t0n ut c_ tauT nd w1 w2 tw1 qt qc lfp zc zs cr ci pq rhs rc rs track d",
-)
+#: The work arrays of :func:`_wave_loads`, in its order (the loads out1 = w1, out2 = w2; the
+#: phasors zc, zs, their turns rc, rs, the pose ``track``, cr, ci and pq), as the nonlinear
+#: coupled loop holds them (:func:`slosh_cli.kernels.nonlinear_coupled.wave_work`). (The name is
+#: that of the step loop's work tuple of earlier versions: numba's cache index of a kernel
+#: names the types of its signatures, and one that no longer resolves fails to load instead of
+#: being recompiled.)
+Work = namedtuple("Work", "w1 w2 zc zs rc rs track cr ci pq")
 
 
 @njit(cache=True, fastmath=True, error_model="numpy", nogil=True)
@@ -600,7 +601,7 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
     wv_grid, wv_Fre, wv_Fim, wv_D, wv_ddofs, wv_mirror, wv_ramp = wv[9:]
     comp_off, comp_nm, comp_tank, comp_S, comp_cls, cls_off, cls_n, cls_g, cls_ng = tk[:9]
     cls_w, cls_nw, lam, two_zw, Dd, W0t, W1t, Gq, Sa, Sx, Tb, MqA, MqX, PRe, PRq = tk[9:24]
-    c1, field_every = tk.c1, tk.field_every
+    bb, c1, field_every = tk.bb, tk.c1, tk.field_every
     eta, v, a, qc_last = ts
     row0, X, XD, XW, TT, TWV, IT, TL, PR, frows, FE, FQ, nfield, stats, DPR = out
     if stats[3] != 0 or stats[4] != 0:  # an earlier call left the numbers, or waits: nothing
@@ -613,6 +614,18 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
     dp_ptr, dp_idx, dp_w, dp_v, dp_u, dp_Fv, dp_y = dpp.obs_ptr, dpp.obs_idx, dps.w, dps.v, dps.u, \
         dps.Fv, dps.y  # fmt: skip
     dp_c, dp_c1, dp_ang, dp_a1, dp_l1 = dps.c, dps.c1, dps.angle, dps.a1, dps.l1
+    # the rest of the DP arrays as locals too: the helpers take them one by one, and an array
+    # taken from a tuple in the loop would be counted (its reference) at every step
+    dp_ref, dp_set, dp_RW, dp_K, dp_yaw, dp_box = dpp.ref_model, dpp.setpoint, dpp.RW, dpp.K, \
+        dpp.yaw_first, dpp.box_lim  # fmt: skip
+    dp_pinv, dp_Bt, dp_az, dp_jx, dp_jy, dp_afix, dp_ulim = dpp.pinv, dpp.Bt, dpp.az, dpp.jx, \
+        dpp.jy, dpp.a_fixed, dpp.ulim  # fmt: skip
+    dp_Ki, dp_zmax, dp_cp, dp_ct, dp_nmax, dp_p0, dp_cmax = dpp.Ki, dpp.zmax, dpp.cp, dpp.ct, \
+        dpp.n_max, dpp.p0, dpp.cmax  # fmt: skip
+    dp_lag, dp_rate, dp_pos3, dp_dt = dpp.lag, dpp.rate, dpp.pos3, dpp.dt
+    dp_xr, dp_eh, dp_nh, dp_e, dp_cs, dp_z, dp_tc = dps.xr, dps.eta_h, dps.nu_h, dps.e, dps.cs, \
+        dps.z, dps.tau_cmd  # fmt: skip
+    dp_atau, dp_ath, dp_aang, dp_asc, dp_F = dps.atau, dps.athrust, dps.aangle, dps.ascale, dps.F
     if dpon and dps.flag[0] == 2:  # resumed with the allocation the caller made: the control
         row_ = m0 // output_every - row0 if m0 % output_every == 0 else -1
         _dp_finish(dpp.dt, dp_units, dp_obs, dps.ascale, dps.e, dps.cs, dpp.Ki, dps.tau_cmd,
@@ -680,35 +693,6 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
     wtrack = np.zeros(3)
     d = np.empty(12)
     half = 0.5 * dt
-    w = Work(
-        g_new,
-        wfv,
-        xe,
-        es,
-        vs,
-        t0t,
-        t0n,
-        ut,
-        c_,
-        tauT,
-        nd,
-        w1,
-        w2,
-        tw1,
-        qt,
-        qc,
-        lfp,
-        wzc,
-        wzs,
-        wcr,
-        wci,
-        wpq,
-        rhs,
-        wrc,
-        wrs,
-        wtrack,
-        d,
-    )  # the helpers' view of the work arrays
     for m in range(m0, m1):
         # ---- known input at t_{n+1}
         for c in range(ncol):
@@ -727,7 +711,10 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
             if r != 0.0:
                 if (m - m0) % ANCHOR == 0:
                     wtrack[0] = 0.0
-                _wave_loads((m + 1) * dt, lfp[0], lfp[1], lfp[5], wv, w)
+                _wave_loads((m + 1) * dt, lfp[0], lfp[1], lfp[5], wv_beta, wv_goff, wv_omega,
+                            wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim, wv_D,
+                            wv_ddofs, wv_mirror, w1, w2, wzc, wzs, wrc, wrs, wtrack, wcr, wci,
+                            wpq)  # fmt: skip
             else:
                 wtrack[0] = 0.0
                 for i in range(6):
@@ -963,13 +950,16 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
         if dpon:  # DP: the observer and actuators over the step, the control for the next one
             _dp_advance(dp_obs, dp_units, dp_F0v, dp_Fcv, dp_Fsv, dp_ptr, dp_idx, dp_w, dp_v, dp_u,
                         dp_Fv, dp_y, wdp, dp_c, dp_c1, dp_ang, dp_a1, lnow, dp_l1)  # fmt: skip
-            if _dp_command(dpp, dps, c_[0, 0], c_[1, 0], c_[5, 0], c_[6, 0], c_[7, 0], c_[11, 0]):
+            if _dp_command(dp_ref, dp_set, dp_RW, dp_obs, dp_K, dp_units, dp_yaw, dp_box,
+                           dp_pinv, dp_Bt, dp_az, dp_jx, dp_jy, dp_afix, dp_ulim, dp_y, dp_xr,
+                           dp_v, dp_w, dp_eh, dp_nh, dp_e, dp_cs, dp_z, dp_u, dp_tc, dp_atau,
+                           dp_ath, dp_aang, dp_ang, dp_asc, dp_F, c_[0, 0], c_[1, 0], c_[5, 0],
+                           c_[6, 0], c_[7, 0], c_[11, 0]) or _dp_saturated(dpp, dps):  # fmt: skip
                 row_ = row if out_row else -1
-                _dp_finish(dpp.dt, dp_units, dp_obs, dps.ascale, dps.e, dps.cs, dpp.Ki,
-                           dps.tau_cmd, dps.z, dpp.zmax, wdp, dpp.ulim, dps.athrust, dpp.cp,
-                           dpp.ct, dpp.n_max, dpp.p0, dpp.cmax, dp_c1, dp_c, dpp.lag, dpp.az,
-                           dps.aangle, dp_ang, dpp.rate, dp_a1, dpp.pos3, dp_l1, lnow, dps.atau,
-                           dps.xr, dps.eta_h, dps.nu_h, dp_w, DPR, row_)  # fmt: skip
+                _dp_finish(dp_dt, dp_units, dp_obs, dp_asc, dp_e, dp_cs, dp_Ki, dp_tc, dp_z,
+                           dp_zmax, wdp, dp_ulim, dp_ath, dp_cp, dp_ct, dp_nmax, dp_p0, dp_cmax,
+                           dp_c1, dp_c, dp_lag, dp_az, dp_aang, dp_ang, dp_rate, dp_a1, dp_pos3,
+                           dp_l1, lnow, dp_atau, dp_xr, dp_eh, dp_nh, dp_w, DPR, row_)  # fmt: skip
             else:  # the allocation needs its linear program: this step ends the call
                 pause = True
         last = m == m1 - 1 or pause
@@ -1006,16 +996,19 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
                         o = comp_off[cc]
                         if last:  # the complete states (_advance)
                             _correct_predict(eta[c], v[c], a[c], es[c], vs[c], qt, o,
-                                             o + comp_nm[cc], damped, dt, tk,
-                                             t0n[c, t_])  # fmt: skip
+                                             o + comp_nm[cc], damped, dt, Gq, Dd, lam, two_zw,
+                                             W0t, W1t, bb, c1, t0n[c, t_])  # fmt: skip
                         else:  # mode by mode class: only the nonzero rows of Γ S_c and W0, W1
                             for k in range(comp_cls[cc], comp_cls[cc + 1]):
                                 ko, ke = cls_off[k], cls_off[k] + cls_n[k]
                                 if cls_nw[k] < 0:  # any other pattern: the full update
                                     _correct_predict(eta[c], v[c], a[c], es[c], vs[c], qt, ko, ke,
-                                                     damped, dt, tk, t0n[c, t_])  # fmt: skip
+                                                     damped, dt, Gq, Dd, lam, two_zw, W0t, W1t,
+                                                     bb, c1, t0n[c, t_])  # fmt: skip
                                 else:
-                                    _advance(es[c], vs[c], eta[c], c == 0, qt, k, ko, ke, dt, tk,
+                                    _advance(es[c], vs[c], eta[c], c == 0, qt, ko, ke, dt, Gq, W0t,
+                                             W1t, Dd, lam, two_zw, bb, cls_ng[k], cls_g[k, 0],
+                                             cls_g[k, 1], cls_nw[k], cls_w[k, 0], cls_w[k, 1],
                                              t0n[c, t_], damped)  # fmt: skip
         # ---- a run that has left the numbers: stop, the caller reports it
         finite = True
@@ -1211,22 +1204,23 @@ def _mv21(Fv, ptr, idx, x, out):
 
 
 @njit(cache=True, error_model="numpy")
-def _dp_command(dp, s, y0, y1, y5, n0, n1, n5):
+def _dp_command(ref_model, setpoint, RW, has_obs, K, units, yaw_first, box_lim, pinv, Bt, az,
+                jx, jy, a_fixed, ulim, y, xr, vv, w, eta_h, nu_h, e, cs, z, q, tau_cmd, atau,
+                athrust, aangle, angle, ascale, F, y0, y1, y5, n0, n1, n5):  # fmt: skip
     """The first half of a control (:meth:`slosh_cli.kernels.closed_loop.DPControl.control`):
     the measurement y = [x, y, ψ] NED, the reference model's step, the PID command on the
     observer's estimates (or on y and ν = [u, v, r] unfiltered) and the allocation by the weighted
-    pseudo-inverse (or the box limits); when the pseudo-inverse violates a unit's limit, the
-    linear program of :meth:`slosh_cli.vessel.allocation.Allocator.allocate_list` compiled
-    (:func:`slosh_cli.kernels.alloc_lp.saturated`, ``lp_on``). Returns False when that is off
-    or failed — the reference's program is then made by the caller (the loop pauses). On True
-    the allocation is in ``athrust``, ``aangle``, ``atau``, ``ascale``."""
-    s.y[0], s.y[1], s.y[2] = y0, y1, y5
-    xr = s.xr
-    if dp.ref_model:  # ReferenceModel.step
+    pseudo-inverse (or the box limits). Returns True with the allocation in ``athrust``,
+    ``aangle``, ``atau``, ``ascale``; False when the pseudo-inverse violates a unit's limit (the
+    caller then takes the linear program: :func:`_dp_saturated`). The arrays of
+    :data:`DPParams`, :data:`DPState` it uses by their names (``vv``: ``v``, ``q``: ``u``), not the
+    tuples: a call counts the references of every array it is given, in and out (≈ 20 ns each;
+    the two tuples hold ≈ 80), every step."""
+    y[0], y[1], y[2] = y0, y1, y5
+    if ref_model:  # ReferenceModel.step
         psi_d = xr[6]
-        xr[9], xr[10] = dp.setpoint[0], dp.setpoint[1]
-        xr[11] = psi_d + ((dp.setpoint[2] - psi_d + math.pi) % _TWO_PI - math.pi)
-        RW, vv = dp.RW, s.v
+        xr[9], xr[10] = setpoint[0], setpoint[1]
+        xr[11] = psi_d + ((setpoint[2] - psi_d + math.pi) % _TWO_PI - math.pi)
         for i in range(9):
             t = 0.0
             for j in range(12):
@@ -1235,41 +1229,40 @@ def _dp_command(dp, s, y0, y1, y5, n0, n1, n5):
         for i in range(9):
             xr[i] = vv[i]
     else:  # StepSetpoint
-        xr[0], xr[3], xr[6] = dp.setpoint[0], dp.setpoint[1], dp.setpoint[2]
-    if dp.has_obs:
+        xr[0], xr[3], xr[6] = setpoint[0], setpoint[1], setpoint[2]
+    if has_obs:
         for i in range(3):
-            s.eta_h[i] = s.w[6 + i]
-            s.nu_h[i] = s.w[12 + i]
+            eta_h[i] = w[6 + i]
+            nu_h[i] = w[12 + i]
     else:
-        s.eta_h[0], s.eta_h[1], s.eta_h[2] = y0, y1, y5
-        s.nu_h[0], s.nu_h[1], s.nu_h[2] = n0, n1, n5
+        eta_h[0], eta_h[1], eta_h[2] = y0, y1, y5
+        nu_h[0], nu_h[1], nu_h[2] = n0, n1, n5
     # PIDController.command_list
     x0, v0, a0, x1, v1, a1 = xr[0], xr[1], xr[2], xr[3], xr[4], xr[5]
     x2, v2, a2 = xr[6], xr[7], xr[8]
-    h0, h1, h2 = s.eta_h[0], s.eta_h[1], s.eta_h[2]
+    h0, h1, h2 = eta_h[0], eta_h[1], eta_h[2]
     e2 = (h2 - x2 + math.pi) % _TWO_PI - math.pi
     e0, e1 = h0 - x0, h1 - x1
     c, sn = math.cos(h2), math.sin(h2)
-    s.e[0], s.e[1], s.e[2] = e0, e1, e2
-    s.cs[0], s.cs[1] = c, sn
-    z0, z1, z2 = s.z[0], s.z[1], s.z[2]
-    q = s.u  # work space (15 of 21)
+    e[0], e[1], e[2] = e0, e1, e2
+    cs[0], cs[1] = c, sn
+    z0, z1, z2 = z[0], z[1], z[2]
+    # q: work space (15 of 21)
     q[0], q[1], q[2] = c * e0 + sn * e1, c * e1 - sn * e0, e2
-    q[3], q[4], q[5] = s.nu_h[0], s.nu_h[1], s.nu_h[2]
+    q[3], q[4], q[5] = nu_h[0], nu_h[1], nu_h[2]
     q[6], q[7], q[8] = c * z0 + sn * z1, c * z1 - sn * z0, z2
     q[9], q[10], q[11] = c * v0 + sn * v1, c * v1 - sn * v0, v2
     q[12], q[13], q[14] = c * a0 + sn * a1, c * a1 - sn * a0, a2
-    K, tc = dp.K, s.tau_cmd
     for i in range(3):
         t = 0.0
         for j in range(15):
             t += K[i, j] * q[j]
-        tc[i] = t
-    t0, t1, t2 = s.tau_cmd[0], s.tau_cmd[1], s.tau_cmd[2]
-    if not dp.units:  # BoxAllocator.allocate_list
-        L = dp.box_lim
+        tau_cmd[i] = t
+    t0, t1, t2 = tau_cmd[0], tau_cmd[1], tau_cmd[2]
+    if not units:  # BoxAllocator.allocate_list
+        L = box_lim
         r0, r1, r2 = abs(t0) / L[0], abs(t1) / L[1], abs(t2) / L[2]
-        if dp.yaw_first:
+        if yaw_first:
             b = 1.0 / max(1.0, r2)
             a = 1.0 / max(1.0, max(r0, r1))
             o0, o1, o2 = a * t0, a * t1, b * t2
@@ -1279,24 +1272,21 @@ def _dp_command(dp, s, y0, y1, y5, n0, n1, n5):
         o0 = min(max(o0, -L[0]), L[0])
         o1 = min(max(o1, -L[1]), L[1])
         o2 = min(max(o2, -L[2]), L[2])
-        s.atau[0], s.atau[1], s.atau[2] = o0, o1, o2
-        s.athrust[0], s.athrust[1], s.athrust[2] = o0, o1, o2
-        s.ascale[0], s.ascale[1] = a, b
+        atau[0], atau[1], atau[2] = o0, o1, o2
+        athrust[0], athrust[1], athrust[2] = o0, o1, o2
+        ascale[0], ascale[1] = a, b
         return True
     # Allocator.allocate_list: the weighted pseudo-inverse and the limit check
-    pinv = dp.pinv
     k = pinv.shape[0]
-    ue = s.F[0]  # work space (k ≤ 21)
+    # F[0]: work space (k ≤ 21)
     for j in range(k):
-        ue[j] = pinv[j, 0] * t0 + pinv[j, 1] * t1 + pinv[j, 2] * t2
+        F[0, j] = pinv[j, 0] * t0 + pinv[j, 1] * t1 + pinv[j, 2] * t2
     ok = True
-    az, jxs, jys, ulim, afix = dp.az, dp.jx, dp.jy, dp.ulim, dp.a_fixed
-    athrust, aangle, angle = s.athrust, s.aangle, s.angle
     for i in range(az.size):  # Allocator._unit_list
-        jx = jxs[i]
+        ix = jx[i]
         lim = ulim[i]
         if az[i]:
-            ux, uy = ue[jx], ue[jys[i]]
+            ux, uy = F[0, ix], F[0, jy[i]]
             mag = math.hypot(ux, uy)
             athrust[i] = mag
             if mag <= 1e-9 * lim:
@@ -1304,32 +1294,42 @@ def _dp_command(dp, s, y0, y1, y5, n0, n1, n5):
             else:
                 aangle[i] = math.atan2(uy, ux)
         else:
-            mag = abs(ue[jx])
-            athrust[i] = ue[jx]
-            aangle[i] = afix[i]
+            mag = abs(F[0, ix])
+            athrust[i] = F[0, ix]
+            aangle[i] = a_fixed[i]
         if mag > lim * (1 + 1e-12):
             ok = False
     if not ok:
-        if not dp.lp_on:
-            return False
-        # the saturated allocation's linear program, compiled (slosh_cli.kernels.alloc_lp)
-        a, b = alloc_lp.saturated(dp.lp_G, dp.lp_h, dp.lp_c, dp.lp_BT, dp.lp_cold, t0, t1, t2,
-                              dp.yaw_first, s.lp_W[0], s.lp_W[1], s.lp_E, s.lp_f, s.lp_A,
-                              s.lp_Ai, s.lp_vec, s.lp_active, s.lp_stats, s.lp_u,
-                              dp.lp_T)  # fmt: skip
-        if a < 0.0:  # the method failed (not met in the tests): the reference's program
-            return False
-        alloc_lp.unit_commands(s.lp_u, dp.az, dp.jx, dp.jy, dp.a_fixed, dp.ulim, s.angle, dp.Bt,
-                           s.athrust, s.aangle, s.atau)  # fmt: skip
-        s.ascale[0], s.ascale[1] = a, b
-        return True
-    Bt, atau = dp.Bt, s.atau
+        return False
     for i in range(3):
         t = 0.0
         for j in range(k):
-            t += Bt[i, j] * ue[j]
+            t += Bt[i, j] * F[0, j]
         atau[i] = t
-    s.ascale[0] = s.ascale[1] = 1.0
+    ascale[0] = ascale[1] = 1.0
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _dp_saturated(dp, s):
+    """The allocation of the command ``tau_cmd`` that :func:`_dp_command` found beyond a unit's
+    limit: the linear program of :meth:`slosh_cli.vessel.allocation.Allocator.allocate_list`
+    compiled (:func:`slosh_cli.kernels.alloc_lp.saturated`, ``lp_on``), into ``athrust``,
+    ``aangle``, ``atau``, ``ascale``. Returns False when that is off or failed — the reference's
+    program is then made by the caller (the loop pauses). Rare: it takes the tuples."""
+    if not dp.lp_on:
+        return False
+    t0, t1, t2 = s.tau_cmd[0], s.tau_cmd[1], s.tau_cmd[2]
+    # the saturated allocation's linear program, compiled (slosh_cli.kernels.alloc_lp)
+    a, b = alloc_lp.saturated(dp.lp_G, dp.lp_h, dp.lp_c, dp.lp_BT, dp.lp_cold, t0, t1, t2,
+                              dp.yaw_first, s.lp_W[0], s.lp_W[1], s.lp_E, s.lp_f, s.lp_A,
+                              s.lp_Ai, s.lp_vec, s.lp_active, s.lp_stats, s.lp_u,
+                              dp.lp_T)  # fmt: skip
+    if a < 0.0:  # the method failed (not met in the tests): the reference's program
+        return False
+    alloc_lp.unit_commands(s.lp_u, dp.az, dp.jx, dp.jy, dp.a_fixed, dp.ulim, s.angle, dp.Bt,
+                           s.athrust, s.aangle, s.atau)  # fmt: skip
+    s.ascale[0], s.ascale[1] = a, b
     return True
 
 

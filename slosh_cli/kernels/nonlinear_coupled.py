@@ -401,6 +401,9 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
     _linear_consts(A12, B12, Q, lt, KLc, LcL, LuL)
     TLl, PRl, frows, FE, FQ, nfield = lout
     eta_l, v_l, a_l, qc_last = lst.eta, lst.v, lst.a, lst.qc_last
+    # _correct_predict takes the modes' arrays one by one (not the tuple: its reference counts)
+    lt_Gq, lt_Dd, lt_lam, lt_two_zw = lt.Gq, lt.Dd, lt.lam, lt.two_zw
+    lt_W0t, lt_W1t = lt.W0t, lt.W1t
     ncomp = lt.comp_off.shape[0]
     ntl = lt.Tb.shape[0]
     Mtot = lt.lam.shape[0]
@@ -448,6 +451,10 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
     q = np.empty(6)
     xc = np.empty(n)
     uc = np.empty(12)
+    # the wave table and work arrays as locals: _wave_loads takes them one by one
+    wv_beta, wv_goff, wv_omega, wv_k, wv_cb, wv_sb, wv_are, wv_aim = wv[1:9]
+    wv_grid, wv_Fre, wv_Fim, wv_D, wv_ddofs, wv_mirror, wv_ramp = wv[9:16]
+    w1, w2, wzc, wzs, wrc, wrs, wtrack, wcr, wci, wpq = wk
     for m in range(m0, m1):
         # ---- the known input at t_{n+1}
         for c in range(ncol):
@@ -462,20 +469,23 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
         if wv.on:
             for i in range(6):
                 lfp[i] = 2.0 * lf[0, i] - lf[1, i]
-            r = wv.ramp[m + 1]
+            r = wv_ramp[m + 1]
             if r != 0.0:
                 if (m - m0) % ANCHOR == 0:
-                    wk.track[0] = 0.0
-                _wave_loads((m + 1) * dt, lfp[0], lfp[1], lfp[5], wv, wk)
+                    wtrack[0] = 0.0
+                _wave_loads((m + 1) * dt, lfp[0], lfp[1], lfp[5], wv_beta, wv_goff, wv_omega,
+                            wv_k, wv_cb, wv_sb, wv_are, wv_aim, wv_grid, wv_Fre, wv_Fim, wv_D,
+                            wv_ddofs, wv_mirror, w1, w2, wzc, wzs, wrc, wrs, wtrack, wcr, wci,
+                            wpq)  # fmt: skip
             else:
-                wk.track[0] = 0.0
-                wk.w1[:] = 0.0
-                wk.w2[:] = 0.0
+                wtrack[0] = 0.0
+                w1[:] = 0.0
+                w2[:] = 0.0
             for i in range(6):
-                tw1[i, 0] = r * (wk.w1[i] + wk.w2[i])
+                tw1[i, 0] = r * (w1[i] + w2[i])
                 ut[6 + i, 0] += tw1[i, 0]
                 if ncol > 1:
-                    tw1[i, 1] = r * wk.w1[i]
+                    tw1[i, 1] = r * w1[i]
                     ut[6 + i, 1] += tw1[i, 1]
         if wh_on and ncol > 1:
             _wf_hold_input(wh, x, ut)
@@ -686,7 +696,8 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
                             qc_last[cc, i, c] = s
                         o = lt.comp_off[cc]
                         _correct_predict(eta_l[c], v_l[c], a_l[c], es_l[c], vs_l[c], qt, o,
-                                         o + lt.comp_nm[cc], lt.damped, dt, lt,
+                                         o + lt.comp_nm[cc], lt.damped, dt, lt_Gq, lt_Dd, lt_lam,
+                                         lt_two_zw, lt_W0t, lt_W1t, lt.bb, lt.c1,
                                          t0n[c, t_])  # fmt: skip
         # ---- advance
         for c in range(ncol):
@@ -1071,10 +1082,8 @@ def wave_work(wv) -> tuple:
     :func:`wave_turns`), as its :data:`~slosh_cli.kernels.compiled.Work` tuple."""
     nw = wv.omega.size
     e = np.empty
-    return cm.Work(e(12), np.zeros(6), e(1), e((1, 1)), e((1, 1)), e((1, 1, 6)), e((1, 1, 6)),
-                   e((12, 1)), e((1, 1)), e((6, 1)), e((6, 1)), np.zeros(6), np.zeros(6),
-                   e((6, 1)), e(6), e(6), e(6), e(nw), e(nw), e(nw), e(nw), e((4, 6)), e(6),
-                   e(nw), e(nw), np.zeros(3), e(12))  # fmt: skip
+    return cm.Work(np.zeros(6), np.zeros(6), e(nw), e(nw), e(nw), e(nw), np.zeros(3), e(nw),
+                       e(nw), e((4, 6)))  # fmt: skip
 
 
 def wave_turns(wk, wv, dt: float) -> None:
