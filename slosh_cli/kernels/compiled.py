@@ -609,30 +609,16 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
     dpon = dpp.on
     wdp, lnow = dps.load, dps.load_now  # the thrust held over the step, and at its start
     dpH, dpLw = dpp.H, dpp.Lw
-    dp_obs, dp_units, dp_F0v, dp_Fcv, dp_Fsv = dpp.has_obs, dpp.units, dpp.obs_F0v, dpp.obs_Fcv, \
-        dpp.obs_Fsv  # fmt: skip
-    dp_ptr, dp_idx, dp_w, dp_v, dp_u, dp_Fv, dp_y = dpp.obs_ptr, dpp.obs_idx, dps.w, dps.v, dps.u, \
-        dps.Fv, dps.y  # fmt: skip
-    dp_c, dp_c1, dp_ang, dp_a1, dp_l1 = dps.c, dps.c1, dps.angle, dps.a1, dps.l1
-    # the rest of the DP arrays as locals too: the helpers take them one by one, and an array
-    # taken from a tuple in the loop would be counted (its reference) at every step
-    dp_ref, dp_set, dp_RW, dp_K, dp_yaw, dp_box = dpp.ref_model, dpp.setpoint, dpp.RW, dpp.K, \
-        dpp.yaw_first, dpp.box_lim  # fmt: skip
-    dp_pinv, dp_Bt, dp_az, dp_jx, dp_jy, dp_afix, dp_ulim = dpp.pinv, dpp.Bt, dpp.az, dpp.jx, \
-        dpp.jy, dpp.a_fixed, dpp.ulim  # fmt: skip
-    dp_Ki, dp_zmax, dp_cp, dp_ct, dp_nmax, dp_p0, dp_cmax = dpp.Ki, dpp.zmax, dpp.cp, dpp.ct, \
-        dpp.n_max, dpp.p0, dpp.cmax  # fmt: skip
-    dp_lag, dp_rate, dp_pos3, dp_dt = dpp.lag, dpp.rate, dpp.pos3, dpp.dt
-    dp_xr, dp_eh, dp_nh, dp_e, dp_cs, dp_z, dp_tc = dps.xr, dps.eta_h, dps.nu_h, dps.e, dps.cs, \
-        dps.z, dps.tau_cmd  # fmt: skip
-    dp_atau, dp_ath, dp_aang, dp_asc, dp_F = dps.atau, dps.athrust, dps.aangle, dps.ascale, dps.F
+    # the DP loop's packed arrays as locals (pack_dp): the helpers take a few arrays, not the
+    # ≈ 80 of the tuples (numba counts the references of each, in and out, ≈ 20 ns: every step)
+    dp_obs, dp_units, dp_ref, dp_yaw, dp_dt = dpp.has_obs, dpp.units, dpp.ref_model, \
+        dpp.yaw_first, dpp.dt  # fmt: skip
+    dp_f, dp_ut, dp_k, dp_ob, dp_oi = dpp.dpf, dpp.dut, dpp.dpk, dpp.obs, dpp.oidx
+    dp_sv, dp_us = dps.dsv, dps.dus
+    dp_m = dp_ut.shape[1]
     if dpon and dps.flag[0] == 2:  # resumed with the allocation the caller made: the control
         row_ = m0 // output_every - row0 if m0 % output_every == 0 else -1
-        _dp_finish(dpp.dt, dp_units, dp_obs, dps.ascale, dps.e, dps.cs, dpp.Ki, dps.tau_cmd,
-                   dps.z, dpp.zmax, wdp, dpp.ulim, dps.athrust, dpp.cp, dpp.ct, dpp.n_max, dpp.p0,
-                   dpp.cmax, dp_c1, dp_c, dpp.lag, dpp.az, dps.aangle, dp_ang, dpp.rate, dp_a1,
-                   dpp.pos3, dp_l1, lnow, dps.atau, dps.xr, dps.eta_h, dps.nu_h, dp_w, DPR,
-                   row_)  # fmt: skip
+        _dp_finish(dp_dt, dp_units, dp_obs, dp_f, dp_ut, dp_sv, dp_us, DPR, row_)
         dps.flag[0] = 0
     pause = False
     n = Phi.shape[0]
@@ -948,18 +934,12 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
         out_row = (m + 1) % output_every == 0
         row = (m + 1) // output_every - row0
         if dpon:  # DP: the observer and actuators over the step, the control for the next one
-            _dp_advance(dp_obs, dp_units, dp_F0v, dp_Fcv, dp_Fsv, dp_ptr, dp_idx, dp_w, dp_v, dp_u,
-                        dp_Fv, dp_y, wdp, dp_c, dp_c1, dp_ang, dp_a1, lnow, dp_l1)  # fmt: skip
-            if _dp_command(dp_ref, dp_set, dp_RW, dp_obs, dp_K, dp_units, dp_yaw, dp_box,
-                           dp_pinv, dp_Bt, dp_az, dp_jx, dp_jy, dp_afix, dp_ulim, dp_y, dp_xr,
-                           dp_v, dp_w, dp_eh, dp_nh, dp_e, dp_cs, dp_z, dp_u, dp_tc, dp_atau,
-                           dp_ath, dp_aang, dp_ang, dp_asc, dp_F, c_[0, 0], c_[1, 0], c_[5, 0],
-                           c_[6, 0], c_[7, 0], c_[11, 0]) or _dp_saturated(dpp, dps):  # fmt: skip
+            _dp_advance(dp_obs, dp_units, dp_ob, dp_oi, dp_sv, dp_us, dp_m)
+            if _dp_command(dp_ref, dp_obs, dp_units, dp_yaw, dp_f, dp_ut, dp_k, dp_sv, dp_us,
+                           c_[0, 0], c_[1, 0], c_[5, 0], c_[6, 0], c_[7, 0],
+                           c_[11, 0]) or _dp_saturated(dpp, dps):  # fmt: skip
                 row_ = row if out_row else -1
-                _dp_finish(dp_dt, dp_units, dp_obs, dp_asc, dp_e, dp_cs, dp_Ki, dp_tc, dp_z,
-                           dp_zmax, wdp, dp_ulim, dp_ath, dp_cp, dp_ct, dp_nmax, dp_p0, dp_cmax,
-                           dp_c1, dp_c, dp_lag, dp_az, dp_aang, dp_ang, dp_rate, dp_a1, dp_pos3,
-                           dp_l1, lnow, dp_atau, dp_xr, dp_eh, dp_nh, dp_w, DPR, row_)  # fmt: skip
+                _dp_finish(dp_dt, dp_units, dp_obs, dp_f, dp_ut, dp_sv, dp_us, DPR, row_)
             else:  # the allocation needs its linear program: this step ends the call
                 pause = True
         last = m == m1 - 1 or pause
@@ -1106,12 +1086,13 @@ def _lf_pose(x, ncol, out):
 #: :func:`slosh_cli.kernels.alloc_lp.lp_inputs`); the pattern of the observer's F0, Fc, Fs
 #: (row i: the columns ``obs_idx[obs_ptr[i]:obs_ptr[i + 1]]`` where one is not zero;
 #: :func:`observer_pattern`) and its values (``obs_F0v``, ``obs_Fcv``, ``obs_Fsv``,
-#: :func:`observer_values`).
+#: :func:`observer_values`); the same constants packed for the step's helpers (``dpf``, ``dut``,
+#: ``dpk``, ``obs``, ``oidx``: :func:`pack_dp`).
 DPParams = namedtuple(
     "DPParams",
     "on dt setpoint ref_model RW has_obs F0 Fc Fs K Ki zmax units yaw_first box_lim pinv Bt az "
     "jx jy a_fixed ulim ct n_max p0 cp cmax rate lag pos3 H Lw lp_on lp_G lp_h lp_c lp_BT lp_T "
-    "lp_cold obs_ptr obs_idx obs_F0v obs_Fcv obs_Fsv",
+    "lp_cold obs_ptr obs_idx obs_F0v obs_Fcv obs_Fsv dpf dut dpk obs oidx",
 )
 #: The DP loop's states (in place): the reference model [η_d, η̇_d, η̈_d per axis; r] (12,), the
 #: observer's w (21,), the PID integral z, error e and (cos ψ̂, sin ψ̂) cs; the actuators c,
@@ -1121,11 +1102,13 @@ DPParams = namedtuple(
 #: angles, force (3,), scale (2,)) the linear program gave while the loop paused (``flag[0]``:
 #: 0 running, 1 waiting for the allocation, 2 given); work arrays F (21 × 21), v, u (21,); the
 #: linear program's warm bases, work arrays and counts (``lp_*``,
-#: :func:`slosh_cli.kernels.alloc_lp.lp_inputs`); ``Fv``: the observer's F on its pattern.
+#: :func:`slosh_cli.kernels.alloc_lp.lp_inputs`); ``Fv``: the observer's F on its pattern;
+#: ``dsv``, ``dus``: the fixed-size and the units' states packed, of which the others are views
+#: (:func:`pack_dp`).
 DPState = namedtuple(
     "DPState",
     "xr w z e cs c angle load_now load c1 a1 l1 y tau_cmd eta_h nu_h athrust aangle atau ascale "
-    "flag F v u lp_W lp_E lp_f lp_A lp_Ai lp_vec lp_active lp_stats lp_u Fv",
+    "flag F v u lp_W lp_E lp_f lp_A lp_Ai lp_vec lp_active lp_stats lp_u Fv dsv dus",
 )
 
 _TWO_PI = 2.0 * math.pi
@@ -1147,121 +1130,197 @@ def observer_values(F0, Fc, Fs, ptr, idx) -> tuple[np.ndarray, np.ndarray, np.nd
     return tuple(np.ascontiguousarray(np.asarray(M, float)[rows, idx]) for M in (F0, Fc, Fs))
 
 
+# ---- the DP loop's arrays packed (few arrays per call: numba counts the references of each)
+def _offsets(fields) -> dict:
+    o, out = 0, {}
+    for name, size in fields:
+        out[name] = (o, size)
+        o += size
+    out["_size"] = (o, 0)
+    return out
+
+
+#: The DP loop's fixed-size states in one vector ``dsv`` (:data:`DPState`): name → (offset,
+#: size); ``ue`` is the allocation's work space (k ≤ 21).
+DP_STATE = _offsets((("xr", 12), ("w", 21), ("z", 3), ("e", 3), ("cs", 2), ("load_now", 6),
+                     ("load", 6), ("l1", 6), ("y", 3), ("tau_cmd", 3), ("eta_h", 3),
+                     ("nu_h", 3), ("atau", 3), ("ascale", 2), ("v", 21), ("u", 21),
+                     ("ue", 21)))  # fmt: skip
+#: The rows of the units' states ``dus`` (6 × max(m, 3)): c, angle, c1, a1 (m each), athrust,
+#: aangle.
+DP_UNIT_STATE = ("c", "angle", "c1", "a1", "athrust", "aangle")
+#: The DP system's constant vectors and matrices in one vector ``dpf`` (:data:`DPParams`; K,
+#: Ki and RW row by row).
+DP_CONST = _offsets((("setpoint", 3), ("box_lim", 3), ("zmax", 3), ("Ki", 9), ("K", 45),
+                     ("RW", 108)))  # fmt: skip
+#: The rows of the units' table ``dut`` (15 × m): the allocator's az, jx, jy, a_fixed, ulim
+#: and the actuators' ct, n_max, p0, cp, cmax, rate, lag and position (x, y, z) (the integer
+#: ones as floats).
+DP_UNITS = ("az", "jx", "jy", "a_fixed", "ulim", "ct", "n_max", "p0", "cp", "cmax", "rate",
+            "lag", "px", "py", "pz")  # fmt: skip
+
+_XR, _W, _Z, _E, _CS = (DP_STATE[k][0] for k in ("xr", "w", "z", "e", "cs"))
+_LNOW, _LOAD, _L1, _Y, _TC = (DP_STATE[k][0] for k in ("load_now", "load", "l1", "y", "tau_cmd"))
+_EH, _NH, _ATAU, _ASC = (DP_STATE[k][0] for k in ("eta_h", "nu_h", "atau", "ascale"))
+_V, _U, _UE = (DP_STATE[k][0] for k in ("v", "u", "ue"))
+_SET, _BOX, _ZMAX, _KI, _K, _RW = (DP_CONST[k][0] for k in ("setpoint", "box_lim", "zmax", "Ki",
+                                                             "K", "RW"))  # fmt: skip
+(_AZ, _JX, _JY, _AFIX, _ULIM, _CT, _NMAX, _P0, _CP, _CMAX, _RATE, _LAG, _PX, _PY,
+ _PZ) = range(len(DP_UNITS))  # fmt: skip
+_UC, _UANG, _UC1, _UA1, _UATH, _UAANG = range(len(DP_UNIT_STATE))
+
+
+def pack_dp(prm: dict, state: dict) -> None:
+    """The packed arrays of the DP loop into ``prm`` (``dpf``, ``dut``, ``dpk`` = [pinv | Btᵀ]
+    (k × 6), the observer's values and work row ``obs`` (4 × nnz: F0, Fc, Fs on the pattern,
+    Fv) and ``oidx`` = [ptr, idx]) and ``state`` (``dsv``, ``dus``), from their arrays, in
+    place: the state's fixed-size arrays become views of ``dsv`` and ``dus`` (the Python side
+    reads and writes the same numbers)."""
+    dsv = np.zeros(DP_STATE["_size"][0])
+    for k, (o, n) in DP_STATE.items():
+        if k in state:
+            dsv[o : o + n] = state[k]
+            state[k] = dsv[o : o + n]
+    m = state["c"].size
+    M = max(m, state["athrust"].size)
+    dus = np.zeros((len(DP_UNIT_STATE), M))
+    for r, k in enumerate(DP_UNIT_STATE):
+        n = m if r < 4 else M
+        dus[r, :n] = state[k]
+        state[k] = dus[r, :n]
+    state["dsv"], state["dus"] = dsv, dus
+    dpf = np.zeros(DP_CONST["_size"][0])
+    for k, (o, n) in DP_CONST.items():
+        if k in prm:
+            dpf[o : o + n] = np.asarray(prm[k], float).ravel()
+    pos = np.asarray(prm["pos3"], float).reshape(-1, 3)
+    cols = {**{k: prm[k] for k in DP_UNITS[:12]}, "px": pos[:, 0], "py": pos[:, 1],
+            "pz": pos[:, 2]}  # fmt: skip
+    dut = np.zeros((len(DP_UNITS), pos.shape[0]))
+    for r, k in enumerate(DP_UNITS):
+        dut[r] = np.asarray(cols[k], float)
+    k_ = prm["pinv"].shape[0]
+    dpk = np.zeros((k_, 6))
+    dpk[:, :3] = prm["pinv"]
+    dpk[:, 3:] = np.asarray(prm["Bt"]).T
+    prm["dpf"], prm["dut"], prm["dpk"] = dpf, dut, dpk
+    prm["obs"] = np.vstack([prm["obs_F0v"], prm["obs_Fcv"], prm["obs_Fsv"], state["Fv"]])
+    state["Fv"] = prm["obs"][3]
+    prm["oidx"] = np.concatenate([prm["obs_ptr"], prm["obs_idx"]]).astype(np.int64)
+
+
 @njit(cache=True, error_model="numpy")
-def _dp_advance(has_obs, units, F0v, Fcv, Fsv, ptr, idx, w, v, u, Fv, y, ld, c_, c1, ang, a1,
-                ln, l1):  # fmt: skip
+def _dp_advance(has_obs, units, obs, oidx, dsv, dus, m):
     """After the vessel step (:meth:`slosh_cli.kernels.closed_loop.DPControl.advance`): the
-    observer by one RK4 step with the measurement y of the last control and the load ``ld``
-    delivered over the step (:meth:`slosh_cli.vessel.dp.PassiveObserver.step`: Horner's form of
-    the polynomial of F), then the actuators' states after the step (c, angle, load_now ← c1,
-    a1, l1). F = F₀ + cos ψ F_c + sin ψ F_s is built and applied over its pattern's entries
-    alone (``F0v``, ``Fcv``, ``Fsv``: :data:`DPParams` ``obs_F0v`` …, the values in the order
-    of ``idx``, into the work array ``Fv``): the dense sums without their exact zeros, so the
-    same floats, from contiguous arrays. The arrays of :data:`DPParams`, :data:`DPState` it
-    uses, not the tuples: a call counts the references of every array it is given, in and out
-    (the two tuples hold ≈ 80)."""
+    observer by one RK4 step with the measurement y of the last control and the load delivered
+    over the step (:meth:`slosh_cli.vessel.dp.PassiveObserver.step`: Horner's form of the
+    polynomial of F), then the m actuators' states after the step (c, angle, load_now ← c1, a1,
+    l1). F = F₀ + cos ψ F_c + sin ψ F_s is built and applied over its pattern's entries alone
+    (``obs`` rows 0–2: the values in the order of the pattern ``oidx`` = [ptr (22,), idx]; row 3
+    the work row Fv; :func:`_mv21`): the dense sums without their exact zeros, so the same
+    floats. The packed arrays of :func:`pack_dp`."""
     if has_obs:
-        psi = y[2]
+        w = dsv[_W : _W + 21]
+        psi = dsv[_Y + 2]
         yh = w[8] + w[5]
-        w[15] = y[0]
-        w[16] = y[1]
+        w[15] = dsv[_Y]
+        w[16] = dsv[_Y + 1]
         w[17] = yh + ((psi - yh + math.pi) % _TWO_PI - math.pi)
-        w[18], w[19], w[20] = ld[0], ld[1], ld[5]
+        w[18], w[19], w[20] = dsv[_LOAD], dsv[_LOAD + 1], dsv[_LOAD + 5]
         c, sn = math.cos(psi), math.sin(psi)
-        nn = w.size
-        for q in range(Fv.size):
-            Fv[q] = (Fcv[q] * c + F0v[q]) + Fsv[q] * sn
-        _mv21(Fv, ptr, idx, w, v)
-        for i in range(nn):
-            v[i] = v[i] * 0.25 + w[i]
-        _mv21(Fv, ptr, idx, v, u)
-        for i in range(nn):
-            u[i] = u[i] * (1.0 / 3.0) + w[i]
-        _mv21(Fv, ptr, idx, u, v)
-        for i in range(nn):
-            v[i] = v[i] * 0.5 + w[i]
-        _mv21(Fv, ptr, idx, v, u)
-        for i in range(nn):
-            w[i] += u[i]
+        nnz = obs.shape[1]
+        for q in range(nnz):
+            obs[3, q] = (obs[1, q] * c + obs[0, q]) + obs[2, q] * sn
+        _mv21(obs, oidx, dsv, _W, _V)
+        for i in range(21):
+            dsv[_V + i] = dsv[_V + i] * 0.25 + dsv[_W + i]
+        _mv21(obs, oidx, dsv, _V, _U)
+        for i in range(21):
+            dsv[_U + i] = dsv[_U + i] * (1.0 / 3.0) + dsv[_W + i]
+        _mv21(obs, oidx, dsv, _U, _V)
+        for i in range(21):
+            dsv[_V + i] = dsv[_V + i] * 0.5 + dsv[_W + i]
+        _mv21(obs, oidx, dsv, _V, _U)
+        for i in range(21):
+            dsv[_W + i] += dsv[_U + i]
     if units:
-        for i in range(c_.size):
-            c_[i] = c1[i]
-            ang[i] = a1[i]
+        for i in range(m):
+            dus[_UC, i] = dus[_UC1, i]
+            dus[_UANG, i] = dus[_UA1, i]
         for i in range(6):
-            ln[i] = l1[i]
+            dsv[_LNOW + i] = dsv[_L1 + i]
 
 
 @njit(cache=True, error_model="numpy")
-def _mv21(Fv, ptr, idx, x, out):
-    """out = F x over the entries of F's pattern (row i: the values Fv[ptr[i]:ptr[i + 1]] at
-    the columns idx[ptr[i]:ptr[i + 1]], in order): the dense product's sum without its exact
-    zeros, so the same floats."""
-    for i in range(out.size):
+def _mv21(obs, oidx, dsv, xo, oo):
+    """dsv[oo:oo + 21] = F dsv[xo:xo + 21] over the entries of F's pattern (row i: the values
+    ``obs[3, ptr[i]:ptr[i + 1]]`` at the columns ``idx[ptr[i]:ptr[i + 1]]``, in order;
+    ``oidx`` = [ptr (22,), idx]): the dense product's sum without its exact zeros, so the same
+    floats."""
+    for i in range(21):
         t = 0.0
-        for q in range(ptr[i], ptr[i + 1]):
-            t += Fv[q] * x[idx[q]]
-        out[i] = t
+        for q in range(oidx[i], oidx[i + 1]):
+            t += obs[3, q] * dsv[xo + oidx[22 + q]]
+        dsv[oo + i] = t
 
 
 @njit(cache=True, error_model="numpy")
-def _dp_command(ref_model, setpoint, RW, has_obs, K, units, yaw_first, box_lim, pinv, Bt, az,
-                jx, jy, a_fixed, ulim, y, xr, vv, w, eta_h, nu_h, e, cs, z, q, tau_cmd, atau,
-                athrust, aangle, angle, ascale, F, y0, y1, y5, n0, n1, n5):  # fmt: skip
+def _dp_command(ref_model, has_obs, units, yaw_first, dpf, dut, dpk, dsv, dus, y0, y1, y5, n0,
+                n1, n5):  # fmt: skip
     """The first half of a control (:meth:`slosh_cli.kernels.closed_loop.DPControl.control`):
     the measurement y = [x, y, ψ] NED, the reference model's step, the PID command on the
     observer's estimates (or on y and ν = [u, v, r] unfiltered) and the allocation by the weighted
     pseudo-inverse (or the box limits). Returns True with the allocation in ``athrust``,
     ``aangle``, ``atau``, ``ascale``; False when the pseudo-inverse violates a unit's limit (the
-    caller then takes the linear program: :func:`_dp_saturated`). The arrays of
-    :data:`DPParams`, :data:`DPState` it uses by their names (``vv``: ``v``, ``q``: ``u``), not the
-    tuples: a call counts the references of every array it is given, in and out (≈ 20 ns each;
-    the two tuples hold ≈ 80), every step."""
-    y[0], y[1], y[2] = y0, y1, y5
+    caller then takes the linear program: :func:`_dp_saturated`). The packed arrays of
+    :func:`pack_dp`."""
+    dsv[_Y], dsv[_Y + 1], dsv[_Y + 2] = y0, y1, y5
     if ref_model:  # ReferenceModel.step
-        psi_d = xr[6]
-        xr[9], xr[10] = setpoint[0], setpoint[1]
-        xr[11] = psi_d + ((setpoint[2] - psi_d + math.pi) % _TWO_PI - math.pi)
+        psi_d = dsv[_XR + 6]
+        dsv[_XR + 9], dsv[_XR + 10] = dpf[_SET], dpf[_SET + 1]
+        dsv[_XR + 11] = psi_d + ((dpf[_SET + 2] - psi_d + math.pi) % _TWO_PI - math.pi)
         for i in range(9):
             t = 0.0
             for j in range(12):
-                t += RW[i, j] * xr[j]
-            vv[i] = t
+                t += dpf[_RW + 12 * i + j] * dsv[_XR + j]
+            dsv[_V + i] = t
         for i in range(9):
-            xr[i] = vv[i]
+            dsv[_XR + i] = dsv[_V + i]
     else:  # StepSetpoint
-        xr[0], xr[3], xr[6] = setpoint[0], setpoint[1], setpoint[2]
+        dsv[_XR], dsv[_XR + 3], dsv[_XR + 6] = dpf[_SET], dpf[_SET + 1], dpf[_SET + 2]
     if has_obs:
         for i in range(3):
-            eta_h[i] = w[6 + i]
-            nu_h[i] = w[12 + i]
+            dsv[_EH + i] = dsv[_W + 6 + i]
+            dsv[_NH + i] = dsv[_W + 12 + i]
     else:
-        eta_h[0], eta_h[1], eta_h[2] = y0, y1, y5
-        nu_h[0], nu_h[1], nu_h[2] = n0, n1, n5
+        dsv[_EH], dsv[_EH + 1], dsv[_EH + 2] = y0, y1, y5
+        dsv[_NH], dsv[_NH + 1], dsv[_NH + 2] = n0, n1, n5
     # PIDController.command_list
-    x0, v0, a0, x1, v1, a1 = xr[0], xr[1], xr[2], xr[3], xr[4], xr[5]
-    x2, v2, a2 = xr[6], xr[7], xr[8]
-    h0, h1, h2 = eta_h[0], eta_h[1], eta_h[2]
+    x0, v0, a0 = dsv[_XR], dsv[_XR + 1], dsv[_XR + 2]
+    x1, v1, a1 = dsv[_XR + 3], dsv[_XR + 4], dsv[_XR + 5]
+    x2, v2, a2 = dsv[_XR + 6], dsv[_XR + 7], dsv[_XR + 8]
+    h0, h1, h2 = dsv[_EH], dsv[_EH + 1], dsv[_EH + 2]
     e2 = (h2 - x2 + math.pi) % _TWO_PI - math.pi
     e0, e1 = h0 - x0, h1 - x1
     c, sn = math.cos(h2), math.sin(h2)
-    e[0], e[1], e[2] = e0, e1, e2
-    cs[0], cs[1] = c, sn
-    z0, z1, z2 = z[0], z[1], z[2]
-    # q: work space (15 of 21)
+    dsv[_E], dsv[_E + 1], dsv[_E + 2] = e0, e1, e2
+    dsv[_CS], dsv[_CS + 1] = c, sn
+    z0, z1, z2 = dsv[_Z], dsv[_Z + 1], dsv[_Z + 2]
+    q = dsv[_U : _U + 15]  # work space (15 of 21)
     q[0], q[1], q[2] = c * e0 + sn * e1, c * e1 - sn * e0, e2
-    q[3], q[4], q[5] = nu_h[0], nu_h[1], nu_h[2]
+    q[3], q[4], q[5] = dsv[_NH], dsv[_NH + 1], dsv[_NH + 2]
     q[6], q[7], q[8] = c * z0 + sn * z1, c * z1 - sn * z0, z2
     q[9], q[10], q[11] = c * v0 + sn * v1, c * v1 - sn * v0, v2
     q[12], q[13], q[14] = c * a0 + sn * a1, c * a1 - sn * a0, a2
     for i in range(3):
         t = 0.0
         for j in range(15):
-            t += K[i, j] * q[j]
-        tau_cmd[i] = t
-    t0, t1, t2 = tau_cmd[0], tau_cmd[1], tau_cmd[2]
+            t += dpf[_K + 15 * i + j] * q[j]
+        dsv[_TC + i] = t
+    t0, t1, t2 = dsv[_TC], dsv[_TC + 1], dsv[_TC + 2]
     if not units:  # BoxAllocator.allocate_list
-        L = box_lim
-        r0, r1, r2 = abs(t0) / L[0], abs(t1) / L[1], abs(t2) / L[2]
+        L0, L1, L2 = dpf[_BOX], dpf[_BOX + 1], dpf[_BOX + 2]
+        r0, r1, r2 = abs(t0) / L0, abs(t1) / L1, abs(t2) / L2
         if yaw_first:
             b = 1.0 / max(1.0, r2)
             a = 1.0 / max(1.0, max(r0, r1))
@@ -1269,34 +1328,33 @@ def _dp_command(ref_model, setpoint, RW, has_obs, K, units, yaw_first, box_lim, 
         else:
             a = b = 1.0 / max(1.0, max(r0, max(r1, r2)))
             o0, o1, o2 = a * t0, a * t1, a * t2
-        o0 = min(max(o0, -L[0]), L[0])
-        o1 = min(max(o1, -L[1]), L[1])
-        o2 = min(max(o2, -L[2]), L[2])
-        atau[0], atau[1], atau[2] = o0, o1, o2
-        athrust[0], athrust[1], athrust[2] = o0, o1, o2
-        ascale[0], ascale[1] = a, b
+        o0 = min(max(o0, -L0), L0)
+        o1 = min(max(o1, -L1), L1)
+        o2 = min(max(o2, -L2), L2)
+        dsv[_ATAU], dsv[_ATAU + 1], dsv[_ATAU + 2] = o0, o1, o2
+        dus[_UATH, 0], dus[_UATH, 1], dus[_UATH, 2] = o0, o1, o2
+        dsv[_ASC], dsv[_ASC + 1] = a, b
         return True
     # Allocator.allocate_list: the weighted pseudo-inverse and the limit check
-    k = pinv.shape[0]
-    # F[0]: work space (k ≤ 21)
+    k = dpk.shape[0]
     for j in range(k):
-        F[0, j] = pinv[j, 0] * t0 + pinv[j, 1] * t1 + pinv[j, 2] * t2
+        dsv[_UE + j] = dpk[j, 0] * t0 + dpk[j, 1] * t1 + dpk[j, 2] * t2
     ok = True
-    for i in range(az.size):  # Allocator._unit_list
-        ix = jx[i]
-        lim = ulim[i]
-        if az[i]:
-            ux, uy = F[0, ix], F[0, jy[i]]
+    for i in range(dut.shape[1]):  # Allocator._unit_list
+        ix = int(dut[_JX, i])
+        lim = dut[_ULIM, i]
+        if dut[_AZ, i] != 0.0:
+            ux, uy = dsv[_UE + ix], dsv[_UE + int(dut[_JY, i])]
             mag = math.hypot(ux, uy)
-            athrust[i] = mag
+            dus[_UATH, i] = mag
             if mag <= 1e-9 * lim:
-                aangle[i] = angle[i]
+                dus[_UAANG, i] = dus[_UANG, i]
             else:
-                aangle[i] = math.atan2(uy, ux)
+                dus[_UAANG, i] = math.atan2(uy, ux)
         else:
-            mag = abs(F[0, ix])
-            athrust[i] = F[0, ix]
-            aangle[i] = a_fixed[i]
+            mag = abs(dsv[_UE + ix])
+            dus[_UATH, i] = dsv[_UE + ix]
+            dus[_UAANG, i] = dut[_AFIX, i]
         if mag > lim * (1 + 1e-12):
             ok = False
     if not ok:
@@ -1304,9 +1362,9 @@ def _dp_command(ref_model, setpoint, RW, has_obs, K, units, yaw_first, box_lim, 
     for i in range(3):
         t = 0.0
         for j in range(k):
-            t += Bt[i, j] * F[0, j]
-        atau[i] = t
-    ascale[0] = ascale[1] = 1.0
+            t += dpk[j, 3 + i] * dsv[_UE + j]
+        dsv[_ATAU + i] = t
+    dsv[_ASC] = dsv[_ASC + 1] = 1.0
     return True
 
 
@@ -1334,88 +1392,87 @@ def _dp_saturated(dp, s):
 
 
 @njit(cache=True, error_model="numpy")
-def _dp_finish(dt, units, has_obs, ascale, e, cs, Ki, tau_cmd, z, zmax, ld, ulim, athrust, cp, ct,
-               n_max, p0, cmax, c1, cu, lag, az, aangle, angle, rate, a1, pos3, l1, load_now, atau,
-               xr, eta_h, nu_h, w, rec, row):  # fmt: skip
+def _dp_finish(dt, units, has_obs, dpf, dut, dsv, dus, rec, row):
     """The second half of a control: the PID integral with its anti-windup
     (:meth:`slosh_cli.vessel.dp.PIDController.integrate`), the actuators over the step
     (:meth:`slosh_cli.vessel.thrusters.ThrusterSystem.step_list`) and the thrust load held over
-    it (the mean of its values at the step ends) into ``ld`` (:data:`DPState` ``load``); the DP
-    history row ``row`` of ``rec`` (row < 0: none). The arrays of :data:`DPParams`,
-    :data:`DPState` by their names (``cu``: ``c``), as :func:`_dp_advance` takes them."""
-    sat0 = ascale[0] < 1.0 - 1e-9
-    sat1 = ascale[1] < 1.0 - 1e-9
-    e0, e1, e2 = e[0], e[1], e[2]
+    it (the mean of its values at the step ends) into ``load``; the DP history row ``row`` of
+    ``rec`` (row < 0: none). The packed arrays of :func:`pack_dp`."""
+    sat0 = dsv[_ASC] < 1.0 - 1e-9
+    sat1 = dsv[_ASC + 1] < 1.0 - 1e-9
+    e0, e1, e2 = dsv[_E], dsv[_E + 1], dsv[_E + 2]
     d0, d1, d2 = e0 * dt, e1 * dt, e2 * dt
     if sat0 or sat1:
-        cc_, sn = cs[0], cs[1]
+        cc_, sn = dsv[_CS], dsv[_CS + 1]
         b0, b1, b2 = cc_ * d0 + sn * d1, -sn * d0 + cc_ * d1, d2
-        g0 = Ki[0, 0] * b0 + Ki[0, 1] * b1 + Ki[0, 2] * b2
-        g1 = Ki[1, 0] * b0 + Ki[1, 1] * b1 + Ki[1, 2] * b2
-        g2 = Ki[2, 0] * b0 + Ki[2, 1] * b1 + Ki[2, 2] * b2
-        t0, t1, t2 = tau_cmd[0], tau_cmd[1], tau_cmd[2]
+        g0 = dpf[_KI] * b0 + dpf[_KI + 1] * b1 + dpf[_KI + 2] * b2
+        g1 = dpf[_KI + 3] * b0 + dpf[_KI + 4] * b1 + dpf[_KI + 5] * b2
+        g2 = dpf[_KI + 6] * b0 + dpf[_KI + 7] * b1 + dpf[_KI + 8] * b2
+        t0, t1, t2 = dsv[_TC], dsv[_TC + 1], dsv[_TC + 2]
         if sat0 and -(g0 * t0 + g1 * t1) > 0:
             d0 = d1 = 0.0
         if sat1 and -g2 * t2 > 0:
             d2 = 0.0
-    zm = zmax
-    z[0] = min(max(z[0] + d0, -zm[0]), zm[0])
-    z[1] = min(max(z[1] + d1, -zm[1]), zm[1])
-    z[2] = min(max(z[2] + d2, -zm[2]), zm[2])
+    z0 = min(max(dsv[_Z] + d0, -dpf[_ZMAX]), dpf[_ZMAX])
+    z1 = min(max(dsv[_Z + 1] + d1, -dpf[_ZMAX + 1]), dpf[_ZMAX + 1])
+    z2 = min(max(dsv[_Z + 2] + d2, -dpf[_ZMAX + 2]), dpf[_ZMAX + 2])
+    dsv[_Z], dsv[_Z + 1], dsv[_Z + 2] = z0, z1, z2
+    m = dut.shape[1]
     if units:
-        m = cu.size
         for i in range(m):  # commands_list, step_list
-            lim = ulim[i]
-            t = athrust[i]
+            lim = dut[_ULIM, i]
+            t = dus[_UATH, i]
             t = -lim if t < -lim else (lim if t > lim else t)
-            if cp[i]:
-                cc = t / (ct[i] * n_max[i] ** 2) * p0[i]
+            ct = dut[_CT, i]
+            if dut[_CP, i] != 0.0:
+                cc = t / (ct * dut[_NMAX, i] ** 2) * dut[_P0, i]
             else:
-                cc = math.copysign(math.sqrt(abs(t) / ct[i]), t)
-            cm = cmax[i]
+                cc = math.copysign(math.sqrt(abs(t) / ct), t)
+            cm = dut[_CMAX, i]
             cc = -cm if cc < -cm else (cm if cc > cm else cc)
-            c1[i] = cc + (cu[i] - cc) * lag[i]
-            if az[i]:
-                d = (aangle[i] - angle[i] + math.pi) % _TWO_PI - math.pi
-                r = rate[i] * dt
-                a1[i] = angle[i] + (-r if d < -r else (r if d > r else d))
+            dus[_UC1, i] = cc + (dus[_UC, i] - cc) * dut[_LAG, i]
+            if dut[_AZ, i] != 0.0:
+                d = (dus[_UAANG, i] - dus[_UANG, i] + math.pi) % _TWO_PI - math.pi
+                r = dut[_RATE, i] * dt
+                dus[_UA1, i] = dus[_UANG, i] + (-r if d < -r else (r if d > r else d))
             else:
-                a1[i] = angle[i]
+                dus[_UA1, i] = dus[_UANG, i]
         X = Y = K = Mo = N = 0.0  # load_list(thrust_list(c1), a1)
         for i in range(m):
-            ci = c1[i]
-            if cp[i]:
-                t = ct[i] * (ci / p0[i]) * n_max[i] ** 2
+            ci = dus[_UC1, i]
+            ct = dut[_CT, i]
+            if dut[_CP, i] != 0.0:
+                t = ct * (ci / dut[_P0, i]) * dut[_NMAX, i] ** 2
             else:
-                t = ct[i] * ci * abs(ci)
-            lim = ulim[i]
+                t = ct * ci * abs(ci)
+            lim = dut[_ULIM, i]
             t = -lim if t < -lim else (lim if t > lim else t)
-            a = a1[i]
+            a = dus[_UA1, i]
             fx, fy = t * math.cos(a), t * math.sin(a)
             X += fx
             Y += fy
-            K -= pos3[i, 2] * fy
-            Mo += pos3[i, 2] * fx
-            N += pos3[i, 0] * fy - pos3[i, 1] * fx
-        l1[0], l1[1], l1[2], l1[3], l1[4], l1[5] = X, Y, 0.0, K, Mo, N
+            K -= dut[_PZ, i] * fy
+            Mo += dut[_PZ, i] * fx
+            N += dut[_PX, i] * fy - dut[_PY, i] * fx
+        dsv[_L1], dsv[_L1 + 1], dsv[_L1 + 2] = X, Y, 0.0
+        dsv[_L1 + 3], dsv[_L1 + 4], dsv[_L1 + 5] = K, Mo, N
         for i in range(6):
-            ld[i] = 0.5 * (load_now[i] + l1[i])
+            dsv[_LOAD + i] = 0.5 * (dsv[_LNOW + i] + dsv[_L1 + i])
     else:
-        ld[0], ld[1], ld[2], ld[3], ld[4], ld[5] = atau[0], atau[1], 0.0, 0.0, 0.0, atau[2]
+        dsv[_LOAD], dsv[_LOAD + 1], dsv[_LOAD + 2] = dsv[_ATAU], dsv[_ATAU + 1], 0.0
+        dsv[_LOAD + 3], dsv[_LOAD + 4], dsv[_LOAD + 5] = 0.0, 0.0, dsv[_ATAU + 2]
         for i in range(6):  # the simple form's force acts at once
-            load_now[i] = ld[i]
+            dsv[_LNOW + i] = dsv[_LOAD + i]
     if row >= 0:
-        o = rec[row]
         for i in range(3):
-            o[i] = tau_cmd[i]
-            o[3 + i] = atau[i]
-            o[9 + i] = xr[3 * i]
-            o[12 + i] = eta_h[i]
-            o[15 + i] = nu_h[i]
-            o[18 + i] = w[9 + i] if has_obs else 0.0
-        o[6], o[7], o[8] = ld[0], ld[1], ld[5]
+            rec[row, i] = dsv[_TC + i]
+            rec[row, 3 + i] = dsv[_ATAU + i]
+            rec[row, 9 + i] = dsv[_XR + 3 * i]
+            rec[row, 12 + i] = dsv[_EH + i]
+            rec[row, 15 + i] = dsv[_NH + i]
+            rec[row, 18 + i] = dsv[_W + 9 + i] if has_obs else 0.0
+        rec[row, 6], rec[row, 7], rec[row, 8] = dsv[_LOAD], dsv[_LOAD + 1], dsv[_LOAD + 5]
         if units:
-            m = cu.size
             for i in range(m):
-                o[21 + i] = cu[i]
-                o[21 + m + i] = angle[i]
+                rec[row, 21 + i] = dus[_UC, i]
+                rec[row, 21 + m + i] = dus[_UANG, i]

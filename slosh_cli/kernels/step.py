@@ -570,6 +570,7 @@ class Kernel:
             prm["F0"], prm["Fc"], prm["Fs"], prm["obs_ptr"], prm["obs_idx"]
         )
         state["Fv"] = np.zeros(prm["obs_idx"].size)
+        cm.pack_dp(prm, state)  # the step's helpers take the packed arrays (dst: their views)
         fb = self.tanks.feedback
         prm["H"] = np.ascontiguousarray(self.ls.H)
         prm["Lw"] = np.ascontiguousarray(self.Lw) if fb else np.zeros((6, 6))
