@@ -272,7 +272,13 @@ class DPControl:
 
     def histories(self, H: dict) -> None:
         """Split ``rec`` into the histories of :func:`run_closed_loop` (into ``H``)."""
-        R = self.rec
+        H.update(self.history_rows(0, self.rec.shape[0]))
+
+    def history_rows(self, i0: int, i1: int) -> dict:
+        """The histories of :meth:`histories` over the output rows i0 … i1 − 1 of ``rec``
+        (a streamed run writes them block by block as the rows are made)."""
+        R = self.rec[i0:i1]
+        H = {}
         for j, k in enumerate(("tau_command", "tau_allocated", "tau_delivered", "eta_ref",
                                "eta_hat", "nu_hat", "bias_hat")):  # fmt: skip
             H[k] = R[:, 3 * j : 3 * j + 3]
@@ -286,6 +292,7 @@ class DPControl:
             H["thrust"] = H["tau_allocated"].copy() if self.dp is not None else np.zeros((n, 3))
             for k in ("rpm", "angle", "power", "pitch_ratio"):
                 H[k] = np.zeros((n, m))
+        return H
 
 
 def run_closed_loop(

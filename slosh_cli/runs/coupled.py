@@ -149,6 +149,8 @@ def simulate_coupled(
                 kr.append(tk["states"])
         vrows = vessel_rows(i0, i1)
         if sink is not None:
+            if ctl is not None:  # the DP histories of these rows, by dataset path
+                vrows.update(dp_rows(ctl.history_rows(i0, i1)))
             sink(t, vrows, tank_rows, tank_fields)
         else:
             collect_rows(collected, t, vrows, tank_rows, tank_fields)
@@ -174,8 +176,8 @@ def simulate_coupled(
         }
     else:
         out["time"] = r.t
-    if ctl is not None:
-        _dp_outputs(out, ctl, dp)
+    if ctl is not None:  # streamed: the sink had the histories block by block
+        _dp_outputs(out, ctl, dp, histories=sink is None)
     out["attrs"] = {
         "coupled": setup.coupled,
         "integrator": setup.method,
@@ -204,11 +206,13 @@ def simulate_coupled(
     return out
 
 
-def _dp_outputs(out: dict, ctl, dp) -> None:
-    """The DP histories of a run into ``out`` (:meth:`DPControl.histories`, the thrust's load,
-    the set-point, the axes' and the units' limits and names)."""
-    ctl.histories(out)
-    out["tau_thrust"] = thrust_load_history(ctl.sys, out["thrust"], out["angle"])
+def _dp_outputs(out: dict, ctl, dp, histories: bool = True) -> None:
+    """The DP outputs of a run into ``out``: its histories (:meth:`DPControl.histories` and the
+    thrust's load; ``histories`` False: none, a streamed run's sink had them), the set-point,
+    the axes' and the units' limits and names."""
+    if histories:
+        ctl.histories(out)
+        out["tau_thrust"] = thrust_load_history(ctl.sys, out["thrust"], out["angle"])
     out["setpoint"] = dp.setpoint
     out["axis_limits"] = axis_capacity(dp.allocator)
     out["unit_names"] = (
@@ -282,8 +286,8 @@ def run_coupled_case(case, out_path, progress=None, *, base_dir=None) -> Path:
 
         def sink(t, vrows, tank_rows, tank_fields):
             rows = {}
-            for k, v in vrows.items():
-                rows[_VESSEL_ROW_GROUP.get(k, "environment") + f"/{k}"] = v
+            for k, v in vrows.items():  # a DP history comes by its dataset path
+                rows[k if "/" in k else _VESSEL_ROW_GROUP.get(k, "environment") + f"/{k}"] = v
             for tname, h in tank_rows.items():
                 for k, v in h.items():
                     rows[f"tanks/{tname}/{k}"] = v
@@ -329,8 +333,8 @@ def run_coupled_case(case, out_path, progress=None, *, base_dir=None) -> Path:
             _write_uncoupled_reference(w, case, ref, base_dir)
         for name, (sattrs, _) in screened.items():
             w.file[f"tanks/{name}"].attrs.update(sattrs)
-        if "tau_command" in H:
-            for name, a in dp_rows(H).items():
+        if "setpoint" in H:  # DP: the linear loop's histories came with the rows (streamed)
+            for name, a in dp_rows(H).items():  # the nonlinear tanks' loop: here, at the end
                 w.add_static(name, a)
             write_thruster_statics(w, H, case)
         if progress is not None:

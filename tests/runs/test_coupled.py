@@ -7,16 +7,20 @@ mechanical energy, the integrators' order, and the bad inputs of a coupled case.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
+import h5py
 import numpy as np
 import pytest
+import yaml
 from scipy.linalg import eigh
 
-from slosh_cli.config import Case, validate
+from slosh_cli.config import Case, load_case, validate
 from slosh_cli.kernels.step import Kernel, StepLoads
+from slosh_cli.layout import DP_DATASETS
 from slosh_cli.models.coupled import build_coupled
 from slosh_cli.models.energy import coupled_energy, energy_matrices
-from slosh_cli.runs.coupled import simulate_coupled
+from slosh_cli.runs.coupled import run_coupled_case, simulate_coupled
 from slosh_cli.vessel.hydro.database import load_database
 from tests.vessel import reference as ref
 
@@ -531,3 +535,29 @@ def test_consistency_the_unforced_modes_left_out_change_no_result(monkeypatch):
         assert x.shape == y.shape
         scale = np.ptp(y.reshape(len(y), -1), axis=0).max()
         assert scale > 0 and np.abs(x - y).max() <= 1e-9 * scale
+
+
+def test_consistency_a_coupled_dp_file_holds_the_loops_histories_streamed(tmp_path):
+    """A coupled DP run writes its thruster histories block by block as the rows are made
+    (resizable datasets, the vessel's rows), not from the whole history after the march: the
+    file's rows are those of the same run kept in memory (``simulate_coupled`` without a
+    sink), over two blocks of rows (5 001 of them), and on the file's own time rows."""
+    root = Path(__file__).resolve().parents[2] / "cases"
+    d = yaml.safe_load((root / "supply80_coupled_tank.yaml").read_text())
+    d["thrusters"] = yaml.safe_load((root / "paper" / "supply80_dp.yaml").read_text())["thrusters"]
+    d["simulation"]["duration"] = 100.0
+    d["simulation"]["output_every"] = 1
+    d["outputs"] = {**d.get("outputs", {}), "plots": False, "uncoupled_reference": False}
+    p = tmp_path / "dp.yaml"
+    p.write_text(yaml.safe_dump(d))
+    case = load_case(p)
+    out = run_coupled_case(case, tmp_path / "dp.h5", base_dir=root)
+    H = simulate_coupled(case, base_dir=root)
+    with h5py.File(out) as f:
+        n = f["time"].shape[0]
+        assert n == 5001 == H["time"].size
+        np.testing.assert_array_equal(f["time"][()], H["time"])
+        for k, name in DP_DATASETS.items():
+            assert f[name].maxshape[0] is None, name  # a history, appended
+            np.testing.assert_array_equal(f[name][()], H[k], err_msg=name)
+        assert f["thrusters/setpoint"].shape == (3,)
