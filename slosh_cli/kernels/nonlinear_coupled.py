@@ -1083,7 +1083,7 @@ def wave_work(wv) -> tuple:
     nw = wv.omega.size
     e = np.empty
     return cm.Work(np.zeros(6), np.zeros(6), e(nw), e(nw), e(nw), e(nw), np.zeros(3), e(nw),
-                       e(nw), e((4, 6)))  # fmt: skip
+                   e(nw), e((4, 6)))  # fmt: skip
 
 
 def wave_turns(wk, wv, dt: float) -> None:

@@ -66,17 +66,18 @@ def simulate_coupled(
     """March a case with a vessel — coupled to its tanks, uncoupled, or a ship alone (with or
     without DP; ``observer`` overrides ``thrusters.dp.observer.enabled``).
     ``sink(t, vessel_rows, tank_rows, tank_fields)`` receives blocks of output rows
-    (``vessel_rows``: {name: (n × …)} of the vessel histories of ship runs, ``tank_rows``:
-    {tank: {history: (n × …)}}, ``tank_fields``: {tank: (times (n_f,), {field: (n_f × …)})} —
-    the free surface and wall section at their own interval, :func:`field_every_rows`);
-    without a sink everything is returned. Returns a dict: the vessel histories (``time``,
-    ``eta``, ``nu``, ``nu_dot``, LF/WF split, environment loads, ``tau_tanks``,
-    ``iterations``), ``tanks`` {name: histories, fields and ``field_time``} (without a sink),
-    the DP histories (with thrusters), ``attrs`` and ``setup``; ``keep_states``: also the
-    tanks' modal states (η, η̇) at every output row (``tank_states``, per run and component;
-    :func:`slosh_cli.models.energy.coupled_energy`; the numpy loop). ``compiled``: the
-    kernel's loop (:meth:`slosh_cli.kernels.step.Kernel.march`; default: compiled when it
-    applies)."""
+    (``vessel_rows``: {name: (n × …)} of the vessel histories of ship runs and, with DP, the
+    thruster histories by their dataset paths (:data:`slosh_cli.layout.DP_DATASETS`);
+    ``tank_rows``: {tank: {history: (n × …)}}; ``tank_fields``: {tank: (times (n_f,),
+    {field: (n_f × …)})} — the free surface and wall section at their own interval,
+    :func:`field_every_rows`); without a sink everything is returned. Returns a dict: the
+    vessel histories (``time``, ``eta``, ``nu``, ``nu_dot``, LF/WF split, environment loads,
+    ``tau_tanks``, ``iterations``), ``tanks`` {name: histories, fields and ``field_time``} and
+    the DP histories (without a sink), the DP system's set-point and limits, ``attrs`` and
+    ``setup``; ``keep_states``: also the tanks' modal states (η, η̇) at every output row
+    (``tank_states``, per run and component; :func:`slosh_cli.models.energy.coupled_energy`;
+    the numpy loop). ``compiled``: the kernel's loop (:meth:`slosh_cli.kernels.step.Kernel.
+    march`; default: compiled when it applies)."""
     if isinstance(setup, NonlinearSetup) or (setup is None and _nonlinear(case)):
         setup = setup or build_coupled_nonlinear(case, base_dir)
         if not setup.coupled:  # simulation.coupled: false — the frozen ship drives the tanks
