@@ -62,6 +62,7 @@ def simulate_coupled(
     keep_states: bool = False,
     observer: bool | None = None,
     compiled: bool | None = None,
+    dp_histories: bool = True,
 ) -> dict:
     """March a case with a vessel — coupled to its tanks, uncoupled, or a ship alone (with or
     without DP; ``observer`` overrides ``thrusters.dp.observer.enabled``).
@@ -77,7 +78,8 @@ def simulate_coupled(
     ``setup``; ``keep_states``: also the tanks' modal states (η, η̇) at every output row
     (``tank_states``, per run and component; :func:`slosh_cli.models.energy.coupled_energy`;
     the numpy loop). ``compiled``: the kernel's loop (:meth:`slosh_cli.kernels.step.Kernel.
-    march`; default: compiled when it applies)."""
+    march`; default: compiled when it applies). ``dp_histories`` False: no DP history, in the
+    sink's rows or in the result (a run that only needs the ship's motion)."""
     if isinstance(setup, NonlinearSetup) or (setup is None and _nonlinear(case)):
         setup = setup or build_coupled_nonlinear(case, base_dir)
         if not setup.coupled:  # simulation.coupled: false — the frozen ship drives the tanks
@@ -150,7 +152,7 @@ def simulate_coupled(
                 kr.append(tk["states"])
         vrows = vessel_rows(i0, i1)
         if sink is not None:
-            if ctl is not None:  # the DP histories of these rows, by dataset path
+            if ctl is not None and dp_histories:  # the DP histories of these rows, by path
                 vrows.update(dp_rows(ctl.history_rows(i0, i1)))
             sink(t, vrows, tank_rows, tank_fields)
         else:
@@ -178,7 +180,7 @@ def simulate_coupled(
     else:
         out["time"] = r.t
     if ctl is not None:  # streamed: the sink had the histories block by block
-        _dp_outputs(out, ctl, dp, histories=sink is None)
+        _dp_outputs(out, ctl, dp, histories=sink is None and dp_histories)
     out["attrs"] = {
         "coupled": setup.coupled,
         "integrator": setup.method,
@@ -415,7 +417,7 @@ def _write_uncoupled_reference(w, case, setup, base_dir) -> None:
             a[i0:i1] = vrows[k]
         done[0] = i1
 
-    simulate_coupled(case, None, base_dir=base_dir, setup=frozen, sink=sink)
+    simulate_coupled(case, None, base_dir=base_dir, setup=frozen, sink=sink, dp_histories=False)
     for k in ("eta", "nu"):
         w.add_static(f"vessel_uncoupled/{k}", kept[k][: done[0]])
 

@@ -541,7 +541,8 @@ def test_consistency_a_coupled_dp_file_holds_the_loops_histories_streamed(tmp_pa
     """A coupled DP run writes its thruster histories block by block as the rows are made
     (resizable datasets, the vessel's rows), not from the whole history after the march: the
     file's rows are those of the same run kept in memory (``simulate_coupled`` without a
-    sink), over two blocks of rows (5 001 of them), and on the file's own time rows."""
+    sink), over two blocks of rows (5 001 of them), and on the file's own time rows; without
+    ``dp_histories`` there are none."""
     root = Path(__file__).resolve().parents[2] / "cases"
     d = yaml.safe_load((root / "supply80_coupled_tank.yaml").read_text())
     d["thrusters"] = yaml.safe_load((root / "paper" / "supply80_dp.yaml").read_text())["thrusters"]
@@ -561,3 +562,6 @@ def test_consistency_a_coupled_dp_file_holds_the_loops_histories_streamed(tmp_pa
             assert f[name].maxshape[0] is None, name  # a history, appended
             np.testing.assert_array_equal(f[name][()], H[k], err_msg=name)
         assert f["thrusters/setpoint"].shape == (3,)
+    # a run that needs only the ship's motion (the uncoupled reference) makes none of them
+    bare = simulate_coupled(case, base_dir=root, duration=10.0, dp_histories=False)
+    assert not set(DP_DATASETS) & set(bare) and "setpoint" in bare
