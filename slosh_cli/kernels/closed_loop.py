@@ -166,12 +166,12 @@ class DPControl:
 
     # ----------------------------------------------------------------- the compiled loop
     def compiled_inputs(self) -> tuple[dict, dict] | None:
-        """The constants and states of this loop as the arrays of the compiled loop
-        (:data:`slosh_cli.kernels.compiled.DPParams` without the kernel's H, Lw and the
-        observer's values on its pattern; :data:`~slosh_cli.kernels.compiled.DPState` without
-        ``Fv``: :meth:`slosh_cli.kernels.step.Kernel._dp_inputs` adds them), after the first
-        control; None when it does not apply (no DP system, or a set-point schedule: a Python
-        function of time)."""
+        """The constants and states of this loop as the arrays of the compiled loop, by name
+        (the keys of :data:`slosh_cli.kernels.compiled.DPParams` and
+        :data:`~slosh_cli.kernels.compiled.DPState` and the arrays they pack:
+        :meth:`slosh_cli.kernels.step.Kernel._dp_inputs` adds the observer's values on its
+        pattern, the kernel's H and Lw, and packs them), after the first control; None when it
+        does not apply (no DP system, or a set-point schedule: a Python function of time)."""
         dp = self.dp
         if dp is None or self.schedule is not None or not hasattr(self, "_next"):
             return None
@@ -233,7 +233,7 @@ class DPControl:
             "c1": f(c1, float), "a1": f(a1, float), "l1": f(l1, float),
             "y": np.zeros(3), "tau_cmd": np.zeros(3), "eta_h": np.zeros(3), "nu_h": np.zeros(3),
             "athrust": np.zeros(max(m, 3)), "aangle": np.zeros(max(m, 3)), "atau": np.zeros(3),
-            "ascale": np.ones(2), "flag": np.zeros(1, np.int64), "F": np.zeros((21, 21)),
+            "ascale": np.ones(2), "flag": np.zeros(1, np.int64),
             "v": np.zeros(21), "u": np.zeros(21), **lp_state,
         }  # fmt: skip
         return params, state

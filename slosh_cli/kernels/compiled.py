@@ -1074,50 +1074,50 @@ def _lf_pose(x, ncol, out):
 
 
 # --------------------------------------------------------------------------- DP closed loop
-#: The DP system's constants (:meth:`slosh_cli.kernels.closed_loop.DPControl.compiled_inputs`):
-#: dt [s]; the set-point (3,) NED; ``ref_model`` the third-order reference model's step matrix
-#: RW (9 × 12) (False: set-point steps); the observer's F0, Fc, Fs (21 × 21, times Δt) with
-#: ``has_obs``; the PID's K (3 × 15), Ki (3 × 3) and integral clamp zmax (3,); ``units``
-#: (thruster units, the extended-thrust allocator) or the box allocator (``box_lim`` (3,),
-#: ``yaw_first``); the allocator's pinv (k × 3), Bt (3 × k) and per unit az, jx, jy, a_fixed,
-#: ulim; the actuators' ct, n_max, p0, cp, cmax, rate, lag = e^{−Δt/τ_m} (m,), pos3 (m × 3);
-#: the kernel's H = (P + Q)[:, 6:12] (n × 6) and Lw (6 × 6, the tank closure's weight of the
-#: held load); the saturated allocation's linear program (``lp_on``; its arrays
-#: :func:`slosh_cli.kernels.alloc_lp.lp_inputs`); the pattern of the observer's F0, Fc, Fs
-#: (row i: the columns ``obs_idx[obs_ptr[i]:obs_ptr[i + 1]]`` where one is not zero;
-#: :func:`observer_pattern`) and its values (``obs_F0v``, ``obs_Fcv``, ``obs_Fsv``,
-#: :func:`observer_values`); the same constants packed for the step's helpers (``dpf``, ``dut``,
-#: ``dpk``, ``obs``, ``oidx``: :func:`pack_dp`).
+#: The DP system's constants as the compiled loop takes them, from the dict of
+#: :meth:`slosh_cli.kernels.closed_loop.DPControl.compiled_inputs` (its other keys in quotes):
+#: dt [s]; the set-point "setpoint" (3,) NED; ``ref_model`` the third-order reference model's
+#: step matrix "RW" (9 × 12) (False: set-point steps); the observer's "F0", "Fc", "Fs"
+#: (21 × 21, times Δt) with ``has_obs``; the PID's "K" (3 × 15), "Ki" (3 × 3) and integral
+#: clamp "zmax" (3,); ``units`` (thruster units, the extended-thrust allocator) or the box
+#: allocator ("box_lim" (3,), ``yaw_first``); the allocator's "pinv" (k × 3), ``Bt`` (3 × k)
+#: and per unit ``az``, ``jx``, ``jy``, ``a_fixed``, ``ulim``; the actuators' "ct", "n_max",
+#: "p0", "cp", "cmax", "rate", "lag" = e^{−Δt/τ_m} (m,), "pos3" (m × 3). :func:`pack_dp` packs
+#: them into ``dpf``, ``dut``, ``dpk`` and the observer's F on its pattern
+#: (:func:`observer_pattern`, :func:`observer_values`) into ``obs``, ``oidx``. Also the
+#: kernel's H = (P + Q)[:, 6:12] (n × 6) and Lw (6 × 6, the tank closure's weight of the held
+#: load), and the saturated allocation's linear program (``lp_on``; its arrays
+#: :func:`slosh_cli.kernels.alloc_lp.lp_inputs`), which takes ``az`` … ``ulim`` and ``Bt``.
 DPParams = namedtuple(
     "DPParams",
-    "on dt setpoint ref_model RW has_obs F0 Fc Fs K Ki zmax units yaw_first box_lim pinv Bt az "
-    "jx jy a_fixed ulim ct n_max p0 cp cmax rate lag pos3 H Lw lp_on lp_G lp_h lp_c lp_BT lp_T "
-    "lp_cold obs_ptr obs_idx obs_F0v obs_Fcv obs_Fsv dpf dut dpk obs oidx",
+    "on dt ref_model has_obs units yaw_first az jx jy a_fixed ulim Bt H Lw lp_on lp_G lp_h lp_c "
+    "lp_BT lp_T lp_cold dpf dut dpk obs oidx",
 )
-#: The DP loop's states (in place): the reference model [η_d, η̇_d, η̈_d per axis; r] (12,), the
-#: observer's w (21,), the PID integral z, error e and (cos ψ̂, sin ψ̂) cs; the actuators c,
-#: angle (m,); the thrust load at the step start ``load_now`` and over the step ``load`` (6,);
-#: the actuators after the step c1, a1 and their load l1; the measurement y (3,); the command
-#: tau_cmd and the estimates eta_h, nu_h (3,) of the last control; the allocation (unit thrusts,
-#: angles, force (3,), scale (2,)) the linear program gave while the loop paused (``flag[0]``:
-#: 0 running, 1 waiting for the allocation, 2 given); work arrays F (21 × 21), v, u (21,); the
-#: linear program's warm bases, work arrays and counts (``lp_*``,
-#: :func:`slosh_cli.kernels.alloc_lp.lp_inputs`); ``Fv``: the observer's F on its pattern;
-#: ``dsv``, ``dus``: the fixed-size and the units' states packed, of which the others are views
-#: (:func:`pack_dp`).
+#: The DP loop's states (in place), all of them in ``dsv`` and ``dus`` (:func:`pack_dp`): the
+#: reference model [η_d, η̇_d, η̈_d per axis; r] "xr" (12,), the observer's "w" (21,), the PID
+#: integral "z", error "e" and (cos ψ̂, sin ψ̂) "cs"; the actuators "c", ``angle`` (m,); the
+#: thrust load at the step start ``load_now`` and over the step ``load`` (6,); the actuators
+#: after the step "c1", "a1" and their load "l1"; the measurement "y" (3,); the command
+#: ``tau_cmd`` and the estimates "eta_h", "nu_h" (3,) of the last control; the allocation (unit
+#: thrusts ``athrust``, angles ``aangle``, force ``atau`` (3,), scale ``ascale`` (2,)); work
+#: "v", "u" (21,). The tuple holds the views the loop uses outside its helpers (the loads and
+#: the linear program's allocation), ``flag`` (0 running, 1 waiting for the allocation, 2
+#: given) and the linear program's warm bases, work arrays and counts (``lp_*``,
+#: :func:`slosh_cli.kernels.alloc_lp.lp_inputs`); the dict of
+#: :meth:`~slosh_cli.kernels.closed_loop.DPControl.compiled_inputs` keeps every view by name.
 DPState = namedtuple(
     "DPState",
-    "xr w z e cs c angle load_now load c1 a1 l1 y tau_cmd eta_h nu_h athrust aangle atau ascale "
-    "flag F v u lp_W lp_E lp_f lp_A lp_Ai lp_vec lp_active lp_stats lp_u Fv dsv dus",
+    "load_now load tau_cmd angle athrust aangle atau ascale flag lp_W lp_E lp_f lp_A lp_Ai lp_vec "
+    "lp_active lp_stats lp_u dsv dus",
 )
 
 _TWO_PI = 2.0 * math.pi
 
 
 def observer_pattern(F0, Fc, Fs) -> tuple[np.ndarray, np.ndarray]:
-    """(ptr (n + 1,), idx) int64: the columns of each row where F0, Fc or Fs is not zero
-    (:data:`DPParams` ``obs_ptr``, ``obs_idx``; 101 of the 441 entries of the passive
-    observer's)."""
+    """(ptr (n + 1,), idx) int64: the columns of each row where F0, Fc or Fs is not zero (101 of
+    the 441 entries of the passive observer's; packed into :data:`DPParams` ``oidx`` by
+    :func:`pack_dp`)."""
     nz = (np.asarray(F0) != 0.0) | (np.asarray(Fc) != 0.0) | (np.asarray(Fs) != 0.0)
     ptr = np.concatenate([[0], np.cumsum(nz.sum(axis=1))]).astype(np.int64)
     return ptr, np.nonzero(nz)[1].astype(np.int64)
@@ -1125,7 +1125,7 @@ def observer_pattern(F0, Fc, Fs) -> tuple[np.ndarray, np.ndarray]:
 
 def observer_values(F0, Fc, Fs, ptr, idx) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The entries of F0, Fc, Fs on the pattern (ptr, idx) of :func:`observer_pattern`, in its
-    order (:data:`DPParams` ``obs_F0v``, ``obs_Fcv``, ``obs_Fsv``)."""
+    order (rows 0–2 of :data:`DPParams` ``obs``, :func:`pack_dp`)."""
     rows = np.repeat(np.arange(len(ptr) - 1), np.diff(ptr))
     return tuple(np.ascontiguousarray(np.asarray(M, float)[rows, idx]) for M in (F0, Fc, Fs))
 
@@ -1172,10 +1172,11 @@ _UC, _UANG, _UC1, _UA1, _UATH, _UAANG = range(len(DP_UNIT_STATE))
 
 def pack_dp(prm: dict, state: dict) -> None:
     """The packed arrays of the DP loop into ``prm`` (``dpf``, ``dut``, ``dpk`` = [pinv | Btᵀ]
-    (k × 6), the observer's values and work row ``obs`` (4 × nnz: F0, Fc, Fs on the pattern,
-    Fv) and ``oidx`` = [ptr, idx]) and ``state`` (``dsv``, ``dus``), from their arrays, in
-    place: the state's fixed-size arrays become views of ``dsv`` and ``dus`` (the Python side
-    reads and writes the same numbers)."""
+    (k × 6), the observer's values and work row ``obs`` (4 × nnz: F0, Fc, Fs on the pattern
+    ``obs_ptr``, ``obs_idx`` in the order of ``obs_F0v`` …, then the work row of F) and
+    ``oidx`` = [ptr, idx]) and ``state`` (``dsv``, ``dus``), from their arrays, in place: the
+    state's arrays become views of ``dsv`` and ``dus`` (the Python side reads and writes the
+    same numbers)."""
     dsv = np.zeros(DP_STATE["_size"][0])
     for k, (o, n) in DP_STATE.items():
         if k in state:
@@ -1204,8 +1205,8 @@ def pack_dp(prm: dict, state: dict) -> None:
     dpk[:, :3] = prm["pinv"]
     dpk[:, 3:] = np.asarray(prm["Bt"]).T
     prm["dpf"], prm["dut"], prm["dpk"] = dpf, dut, dpk
-    prm["obs"] = np.vstack([prm["obs_F0v"], prm["obs_Fcv"], prm["obs_Fsv"], state["Fv"]])
-    state["Fv"] = prm["obs"][3]
+    prm["obs"] = np.vstack([prm["obs_F0v"], prm["obs_Fcv"], prm["obs_Fsv"],
+                            np.zeros(prm["obs_idx"].size)])  # fmt: skip
     prm["oidx"] = np.concatenate([prm["obs_ptr"], prm["obs_idx"]]).astype(np.int64)
 
 

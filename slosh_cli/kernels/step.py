@@ -557,7 +557,6 @@ class Kernel:
                      ("athrust", 3), ("aangle", 3), ("atau", 3), ("ascale", 2), ("v", 21),
                      ("u", 21))}  # fmt: skip
             state["flag"] = np.zeros(1, np.int64)
-            state["F"] = np.zeros((21, 21))
             lp_prm, lp_state = cm.alloc_lp.lp_inputs(None)
             prm.update(lp_prm)
             prm["obs_ptr"], prm["obs_idx"] = cm.observer_pattern(z21, z21, z21)
@@ -569,12 +568,12 @@ class Kernel:
         prm["obs_F0v"], prm["obs_Fcv"], prm["obs_Fsv"] = cm.observer_values(
             prm["F0"], prm["Fc"], prm["Fs"], prm["obs_ptr"], prm["obs_idx"]
         )
-        state["Fv"] = np.zeros(prm["obs_idx"].size)
         cm.pack_dp(prm, state)  # the step's helpers take the packed arrays (dst: their views)
         fb = self.tanks.feedback
         prm["H"] = np.ascontiguousarray(self.ls.H)
         prm["Lw"] = np.ascontiguousarray(self.Lw) if fb else np.zeros((6, 6))
-        return cm.DPParams(**prm), cm.DPState(**state), dst, rec
+        return (cm.DPParams(**{k: prm[k] for k in cm.DPParams._fields}),
+                cm.DPState(**{k: state[k] for k in cm.DPState._fields}), dst, rec)  # fmt: skip
 
     # ------------------------------------------------------------------ march
     def march(
