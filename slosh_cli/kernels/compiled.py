@@ -1141,7 +1141,8 @@ def _offsets(fields) -> dict:
 
 
 #: The DP loop's fixed-size states in one vector ``dsv`` (:data:`DPState`): name → (offset,
-#: size); ``ue`` is the allocation's work space (k ≤ 21).
+#: size); ``ue``, last, is the allocation's work space: 21 at the least, k where the allocator
+#: has more variables (:func:`pack_dp`).
 DP_STATE = _offsets((("xr", 12), ("w", 21), ("z", 3), ("e", 3), ("cs", 2), ("load_now", 6),
                      ("load", 6), ("l1", 6), ("y", 3), ("tau_cmd", 3), ("eta_h", 3),
                      ("nu_h", 3), ("atau", 3), ("ascale", 2), ("v", 21), ("u", 21),
@@ -1177,7 +1178,8 @@ def pack_dp(prm: dict, state: dict) -> None:
     ``oidx`` = [ptr, idx]) and ``state`` (``dsv``, ``dus``), from their arrays, in place: the
     state's arrays become views of ``dsv`` and ``dus`` (the Python side reads and writes the
     same numbers)."""
-    dsv = np.zeros(DP_STATE["_size"][0])
+    # the work space ue (last) holds every one of the allocator's k variables
+    dsv = np.zeros(_UE + max(DP_STATE["ue"][1], prm["pinv"].shape[0]))
     for k, (o, n) in DP_STATE.items():
         if k in state:
             dsv[o : o + n] = state[k]

@@ -14,6 +14,11 @@ import numpy as np
 import pytest
 
 from slosh_cli.config import Case, validate
+from slosh_cli.kernels import compiled as cm
+from slosh_cli.kernels.closed_loop import DPControl
+from slosh_cli.kernels.step import Kernel
+from slosh_cli.models.coupled import build_coupled
+from slosh_cli.models.dp import dp_from_case
 from slosh_cli.runs.coupled import simulate_coupled
 
 ENV = {
@@ -98,11 +103,15 @@ def _dp_case(tanks, thrusters, **sim):
     return validate(Case, {**case.model_dump(exclude_unset=True), "thrusters": thrusters})
 
 
+#: twelve azimuth units: 24 allocation variables, more than the DP state's least work space (21)
+MANY = [{"name": f"az{i}", "type": "azimuth", "position": [-30.0 + 5.0 * i, 4.0 * (-1) ** i, 4.0],
+         "max_thrust": 1.0e5} for i in range(12)]  # fmt: skip
 DP_RUNS = [  # (tanks, thrusters, whether the allocation saturates)
     ([], {"units": UNITS, "dp": FAR}, True),
     (TANKS[:1], {"units": UNITS}, False),
     ([], {"max_force": BOX, "dp": {**FAR, "observer": {"enabled": False}}}, True),
     ([], {"max_force": BOX, "dp": {"setpoint": [5.0, 5.0, 5.0], "priority": "direction"}}, False),
+    ([], {"units": MANY}, False),
 ]
 
 
@@ -116,7 +125,13 @@ def _numpy_reference(i: int) -> dict:
 @pytest.mark.parametrize(
     "tanks, thrusters, saturates",
     DP_RUNS,
-    ids=["units-saturated", "units-coupled-tank", "box-unfiltered-steps", "box-direction"],
+    ids=[
+        "units-saturated",
+        "units-coupled-tank",
+        "box-unfiltered-steps",
+        "box-direction",
+        "twelve-azimuths",
+    ],
 )
 def test_consistency_compiled_dp_loop_equals_the_numpy_loop(tanks, thrusters, saturates):
     """The DP loop (reference model, observer, PID with anti-windup, allocation with its
@@ -140,8 +155,6 @@ def test_consistency_compiled_dp_loop_equals_the_numpy_loop(tanks, thrusters, sa
 def test_consistency_the_paused_loop_still_equals_the_numpy_loop(monkeypatch):
     """The compiled loop's fallback (its linear program off: it pauses for HiGHS, as when the
     compiled program fails) against the numpy loop, on the saturating run above (rtol 1e-10)."""
-    from slosh_cli.kernels.closed_loop import DPControl
-
     tanks, thrusters, _ = DP_RUNS[0]
     ref = _numpy_reference(0)
     monkeypatch.setattr(DPControl, "compiled_lp", False)
@@ -149,3 +162,17 @@ def test_consistency_the_paused_loop_still_equals_the_numpy_loop(monkeypatch):
     for k in ("eta", "nu", "tau_allocated", "thrust", "angle"):
         _same(ref[k], fast[k], rtol=1e-10)
     assert np.abs(ref["tau_allocated"] - ref["tau_command"]).max() > 1e4
+
+
+def test_the_dp_states_work_space_holds_every_allocation_variable():
+    """The packed DP state (kernels/compiled.py pack_dp) ends in the allocation's work space; with
+    more variables than its least size (twelve azimuths: 24) it holds all of them, so the
+    pseudo-inverse's product writes inside the vector (the compiled loop checks no bound)."""
+    case = _dp_case([], {"units": MANY}, duration=1.0)
+    setup = build_coupled(case)
+    kernel = Kernel(setup.p, case.simulation.dt, setup.method, tanks=setup.tanks)
+    ctl = DPControl(dp_from_case(case, setup.p_loaded), case.simulation.dt, None, 2)
+    ctl.control(0.0, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0)  # the first control: its inputs
+    dpp, dps, _, _ = kernel._dp_inputs(ctl, 2)
+    assert dpp.dpk.shape[0] == 24
+    assert dps.dsv.size >= cm.DP_STATE["ue"][0] + 24
