@@ -150,6 +150,7 @@ class DPControl:
                            + self.c + self.angle)  # fmt: skip
         self.load_now = l0  # the force at t (for ν̇ at t)
         self._next = (c1, a1, l1)
+        self._y = list(y)  # the measurement the observer takes at the next advance
         self.load = load
         return load
 
@@ -231,7 +232,8 @@ class DPControl:
             "c": f(self.c, float), "angle": f(self.angle, float),
             "load_now": f(self.load_now, float), "load": f(self.load, float),
             "c1": f(c1, float), "a1": f(a1, float), "l1": f(l1, float),
-            "y": np.zeros(3), "tau_cmd": np.zeros(3), "eta_h": np.zeros(3), "nu_h": np.zeros(3),
+            "y": f(self._y, float), "tau_cmd": np.zeros(3), "eta_h": np.zeros(3),
+            "nu_h": np.zeros(3),
             "athrust": np.zeros(max(m, 3)), "aangle": np.zeros(max(m, 3)), "atau": np.zeros(3),
             "ascale": np.ones(2), "flag": np.zeros(1, np.int64),
             "v": np.zeros(21), "u": np.zeros(21), **lp_state,
@@ -265,6 +267,7 @@ class DPControl:
         ctl.z = st["z"].tolist()
         ctl._e, ctl._cs = st["e"].tolist(), tuple(st["cs"].tolist())
         self.load, self.load_now = st["load"].tolist(), st["load_now"].tolist()
+        self._y = st["y"].tolist()
         if self.sys is not None:
             self.c, self.angle = st["c"].tolist(), st["angle"].tolist()
             self._next = (st["c1"].tolist(), st["a1"].tolist(), st["l1"].tolist())

@@ -176,3 +176,17 @@ def test_the_dp_states_work_space_holds_every_allocation_variable():
     dpp, dps, _, _ = kernel._dp_inputs(ctl, 2)
     assert dpp.dpk.shape[0] == 24
     assert dps.dsv.size >= cm.DP_STATE["ue"][0] + 24
+
+
+def test_consistency_compiled_dp_loop_from_a_displaced_start_equals_the_numpy_loop():
+    """A ship starting 0.3 m off in sway and 0.05 rad off in yaw under DP with the observer: the
+    observer's first step takes the measurement of the first control (not the origin) in both
+    loops — the compiled loop equals the numpy loop (rtol 1e-10), the estimates included."""
+    case = _dp_case([], {"units": UNITS}, duration=4.0)
+    start = {"database": "supply80", "initial": {"eta": [0.2, 0.3, 0, 0.05, 0, 0.05]}}
+    case = validate(Case, {**case.model_dump(exclude_unset=True), "vessel": start})
+    ref = simulate_coupled(case, compiled=False)
+    fast = simulate_coupled(case, compiled=True)
+    assert "march_thread_cpu_s" in fast["attrs"] and "march_thread_cpu_s" not in ref["attrs"]
+    for k in ("eta", "nu", "nu_dot", "tau_command", "eta_hat", "nu_hat", "bias_hat", "thrust"):
+        _same(ref[k], fast[k], rtol=1e-10)
