@@ -1212,6 +1212,50 @@ def pack_dp(prm: dict, state: dict) -> None:
     prm["oidx"] = np.concatenate([prm["obs_ptr"], prm["obs_idx"]]).astype(np.int64)
 
 
+def dp_arrays(controller, n_out: int, dt: float, H, Lw) -> tuple:
+    """(:data:`DPParams`, :data:`DPState`, the state's arrays by name, the DP history rows) of
+    the compiled loops for ``controller`` (a :class:`slosh_cli.kernels.closed_loop.DPControl`
+    after its first control; None: DP off — arrays of the same types, ``on`` False): ``n_out``
+    output rows, the step ``dt`` [s], ``H`` (n × 6) the linear step's map of a load held over
+    the step, ``Lw`` (6 × 6) the tank closure's map of it (zeros where the caller's loop makes
+    it itself). The state's arrays are views of the packed ones (:func:`pack_dp`): the
+    controller's :meth:`~slosh_cli.kernels.closed_loop.DPControl.allocate_paused` and
+    :meth:`~slosh_cli.kernels.closed_loop.DPControl.take_compiled` read and write them."""
+    got = controller.compiled_inputs() if controller is not None else None
+    if got is None:
+        z, zi = np.zeros(0), np.zeros(0, np.int64)
+        z21 = np.zeros((21, 21))
+        prm = {"on": False, "dt": dt, "setpoint": np.zeros(3), "ref_model": False,
+               "RW": np.zeros((9, 12)), "has_obs": False, "F0": z21, "Fc": z21, "Fs": z21,
+               "K": np.zeros((3, 15)), "Ki": np.zeros((3, 3)), "zmax": np.zeros(3),
+               "units": False, "yaw_first": True, "box_lim": np.ones(3),
+               "pinv": np.zeros((0, 3)), "Bt": np.zeros((3, 0)), "az": zi, "jx": zi,
+               "jy": zi, "a_fixed": z, "ulim": z, "ct": z, "n_max": z, "p0": z, "cp": zi,
+               "cmax": z, "rate": z, "lag": z, "pos3": np.zeros((0, 3))}  # fmt: skip
+        state = {k: np.zeros(v) for k, v in (("xr", 12), ("w", 21), ("z", 3), ("e", 3),
+                 ("cs", 2), ("c", 0), ("angle", 0), ("load_now", 6), ("load", 6), ("c1", 0),
+                 ("a1", 0), ("l1", 6), ("y", 3), ("tau_cmd", 3), ("eta_h", 3), ("nu_h", 3),
+                 ("athrust", 3), ("aangle", 3), ("atau", 3), ("ascale", 2), ("v", 21),
+                 ("u", 21))}  # fmt: skip
+        state["flag"] = np.zeros(1, np.int64)
+        lp_prm, lp_state = alloc_lp.lp_inputs(None)
+        prm.update(lp_prm)
+        prm["obs_ptr"], prm["obs_idx"] = observer_pattern(z21, z21, z21)
+        state.update(lp_state)
+        rec, dst = np.zeros((n_out, 0)), None
+    else:
+        prm, state = got
+        rec, dst = controller.rec, state
+    prm["obs_F0v"], prm["obs_Fcv"], prm["obs_Fsv"] = observer_values(
+        prm["F0"], prm["Fc"], prm["Fs"], prm["obs_ptr"], prm["obs_idx"]
+    )
+    pack_dp(prm, state)  # the step's helpers take the packed arrays (dst: their views)
+    prm["H"] = np.ascontiguousarray(H)
+    prm["Lw"] = np.ascontiguousarray(Lw)
+    return (DPParams(**{k: prm[k] for k in DPParams._fields}),
+            DPState(**{k: state[k] for k in DPState._fields}), dst, rec)  # fmt: skip
+
+
 @njit(cache=True, error_model="numpy")
 def _dp_advance(has_obs, units, obs, oidx, dsv, dus, m):
     """After the vessel step (:meth:`slosh_cli.kernels.closed_loop.DPControl.advance`): the

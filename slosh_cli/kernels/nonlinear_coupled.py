@@ -67,6 +67,10 @@ from slosh_cli.kernels.compiled import (
     ANCHOR,
     _correct_predict,
     _dot6,
+    _dp_advance,
+    _dp_command,
+    _dp_finish,
+    _dp_saturated,
     _predict,
     _rowdot,
     _wave_loads,
@@ -342,18 +346,24 @@ def _linear_consts(A12, B12, Q, lt, KLc, LcL, LuL):
 
 
 def march(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out, m0, m1, row0,
-          linear=None):  # fmt: skip
+          linear=None, dp=None):  # fmt: skip
     """:func:`march_mixed` of one nonlinear tank alone (``linear`` None) or with the linear
-    tanks ``linear`` = (modes, state, rows) of :func:`linear_pack`."""
+    tanks ``linear`` = (modes, state, rows) of :func:`linear_pack`; ``dp`` = (DPParams,
+    DPState, the DP history rows of this call's output rows) of
+    :func:`slosh_cli.kernels.compiled.dp_arrays` (None: DP off)."""
     if linear is None:
         linear = no_linear(x.shape[1], x.shape[0], out[0].shape[0])
+    if dp is None:
+        dpp, dps, _, _ = cm.dp_arrays(None, 0, ship[5], np.zeros((x.shape[0], 6)),
+                                      np.zeros((6, 6)))  # fmt: skip
+        dp = (dpp, dps, np.zeros((out[0].shape[0], 0)))
     march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out, m0, m1, row0,
-                *linear)  # fmt: skip
+                *linear, *dp)  # fmt: skip
 
 
 @njit(cache=True)
 def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out, m0, m1, row0,
-                lt, lst, lout):  # fmt: skip
+                lt, lst, lout, dpp, dps, DPR):  # fmt: skip
     """Steps m0 … m1 − 1 of the coupled ship + one nonlinear tank (module docstring), states
     updated in place. ``ship``: :data:`Ship`; ``x`` (n × ncol), ``u_n`` (12 × ncol) the state
     and input at t_m0; ``g_n``, ``g_m`` (12) the ship's nonlinear input at t_m0 and t_m0−1;
@@ -367,7 +377,16 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
     ẋ, WF column, tank load on the ship (body axes about CO), iterations, the tank's dynamic wall
     loads (tank axes), β, β̇, the validity measures
     (:data:`slosh_cli.kernels.nonlinear_tank.MEASURES`), q, the wave loads (τ1, τ2);
-    ``stats`` = [iterations, max, unconverged, first non-finite step]. The linear tanks of a
+    ``stats`` = [iterations, max, unconverged, first non-finite step, step at which the loop
+    paused for a DP allocation (the caller makes it, :meth:`slosh_cli.kernels.closed_loop.
+    DPControl.allocate_paused`, sets it back to 0 and calls again from that step)]. The DP
+    loop (``dpp``, ``dps`` :data:`slosh_cli.kernels.compiled.DPParams`, :data:`~slosh_cli.
+    kernels.compiled.DPState`; ``DPR`` its history rows, rows as ``out``'s) as in
+    :func:`slosh_cli.kernels.compiled.march_steps`: the thrust held over the step enters the
+    linear step (H), the tank closure (as an input to the ship's acceleration, M⁻¹ w) and the
+    accelerations; after the step the controller advances and makes the next step's load (the
+    numpy reference: :func:`march_numpy` with :class:`~slosh_cli.kernels.closed_loop.
+    DPControl`). The linear tanks of a
     mix (docs/nonlinear.md §13): ``lt`` their packed modes (:data:`slosh_cli.kernels.compiled.
     TankModes`), ``lst`` their states (:data:`~slosh_cli.kernels.compiled.TankState`, updated),
     ``lout`` = (TL, PR, frows, FE, FQ, nfield) their output rows as
@@ -380,6 +399,21 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
     tau, tau_wf, env = tables
     beta, bdot, bdd = ts
     X, XD, XW, TT, IT, TL, BE, BD, ME, QT, TWV, stats = out
+    if stats[3] != 0 or stats[4] != 0:  # left the numbers, or waits for an allocation
+        return
+    # the DP loop's packed arrays as locals (its helpers take them one by one: their counts)
+    dpon = dpp.on
+    wdp, lnow, dpH = dps.load, dps.load_now, dpp.H
+    dp_obs, dp_units, dp_ref, dp_yaw, dp_dt = dpp.has_obs, dpp.units, dpp.ref_model, \
+        dpp.yaw_first, dpp.dt  # fmt: skip
+    dp_f, dp_ut, dp_k, dp_ob, dp_oi = dpp.dpf, dpp.dut, dpp.dpk, dpp.obs, dpp.oidx
+    dp_sv, dp_us = dps.dsv, dps.dus
+    dp_m = dp_ut.shape[1]
+    if dpon and dps.flag[0] == 2:  # resumed with the allocation the caller made: the control
+        row_ = m0 // every - row0 if m0 % every == 0 else -1
+        _dp_finish(dp_dt, dp_units, dp_obs, dp_f, dp_ut, dp_sv, dp_us, DPR, row_)
+        dps.flag[0] = 0
+    pause = False
     P, Sa, Sx, Tb, lam, upright, lin = tk
     MI_l, L0_l, C_l, HN_l, Cv_l, Bv_l = lin
     rate = P[20]  # the modes' viscous damping 2ζω [1/s] (the breaking model rests at rest)
@@ -500,6 +534,9 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
                     s += Phi[i, j] * x[j, c]
                 for j in range(12):
                     s += Pm[i, j] * u_n[j, c] + Q[i, j] * ut[j, c]
+                if dpon and c == 0:  # the thrust, held over the step (zero-order hold)
+                    for j in range(6):
+                        s += dpH[i, j] * wdp[j]
                 c_[i, c] = s
         # ---- the tank's predictors and closure, the 6 × 6 system per column
         for c in range(ncol):
@@ -567,6 +604,9 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
                 xc[i] = c_[i, c]
             for i in range(12):
                 uc[i] = ut[i, c]
+            if dpon and c == 0:  # the thrust in the ship's acceleration: M_a M⁻¹ w
+                for i in range(6):
+                    uc[6 + i] += wdp[i]
             _closure_rhs(T6[c], V6, U6, LcL, LuL, xc, uc, t0, y6, r6)
             nk._solve(KL[c], piv[c], r6, d6)
             for i in range(6):
@@ -640,9 +680,21 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
                     s += A12[6 + i, j] * c_[j, c]
                 for j in range(12):
                     s += B12[6 + i, j] * ut[j, c]
+                if dpon and c == 0:
+                    for j in range(6):
+                        s += B12[6 + i, 6 + j] * wdp[j]
                 nd[i, c] = s
         out_row = (m + 1) % every == 0
         row = (m + 1) // every - row0
+        if dpon:  # DP: the observer and actuators over the step, the control for the next one
+            _dp_advance(dp_obs, dp_units, dp_ob, dp_oi, dp_sv, dp_us, dp_m)
+            if _dp_command(dp_ref, dp_obs, dp_units, dp_yaw, dp_f, dp_ut, dp_k, dp_sv, dp_us,
+                           c_[0, 0], c_[1, 0], c_[5, 0], c_[6, 0], c_[7, 0],
+                           c_[11, 0]) or _dp_saturated(dpp, dps):  # fmt: skip
+                _dp_finish(dp_dt, dp_units, dp_obs, dp_f, dp_ut, dp_sv, dp_us, DPR,
+                           row if out_row else -1)  # fmt: skip
+            else:  # the allocation needs the reference's linear program: this step ends the call
+                pause = True
         for c in range(ncol):
             for i in range(6):
                 s = 0.0
@@ -723,6 +775,9 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
                     s += A12[i, j] * x[j, 0]
                 for j in range(12):
                     s += B12[i, j] * ut[j, 0]
+                if dpon:  # with the thrust at that instant
+                    for j in range(6):
+                        s += B12[i, 6 + j] * lnow[j]
                 XD[row, i] = s
                 if ncol > 1:
                     XW[row, i] = x[i, 1]
@@ -766,6 +821,10 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
                 finite = False
         if not finite:
             stats[3] = m + 1
+            return
+        if pause:  # the caller makes the allocation and calls again from step m + 1
+            stats[4] = m + 1
+            dps.flag[0] = 1
             return
 
 
@@ -1073,7 +1132,7 @@ def outputs_of(n_out: int, n_modes: int) -> tuple:
     z = np.zeros
     return (z((n_out, 12)), z((n_out, 12)), z((n_out, 12)), z((n_out, 6)),
             z(n_out, dtype=np.int64), z((n_out, 6)), z((n_out, n_modes)), z((n_out, n_modes)),
-            z((n_out, 5)), z((n_out, 6)), z((n_out, 12)), z(4, dtype=np.int64))  # fmt: skip
+            z((n_out, 5)), z((n_out, 6)), z((n_out, 12)), z(5, dtype=np.int64))  # fmt: skip
 
 
 def wave_work(wv) -> tuple:

@@ -539,41 +539,9 @@ class Kernel:
     def _dp_inputs(self, controller, n_out):
         """(DPParams, DPState, the state's arrays, the DP history rows) of the compiled loop for
         ``controller`` (None: DP off — arrays of the same types, ``on`` False)."""
-        cm = _compiled()
-        got = controller.compiled_inputs() if controller is not None else None
-        if got is None:
-            z, zi = np.zeros(0), np.zeros(0, np.int64)
-            z21 = np.zeros((21, 21))
-            prm = {"on": False, "dt": self.dt, "setpoint": np.zeros(3), "ref_model": False,
-                   "RW": np.zeros((9, 12)), "has_obs": False, "F0": z21, "Fc": z21, "Fs": z21,
-                   "K": np.zeros((3, 15)), "Ki": np.zeros((3, 3)), "zmax": np.zeros(3),
-                   "units": False, "yaw_first": True, "box_lim": np.ones(3),
-                   "pinv": np.zeros((0, 3)), "Bt": np.zeros((3, 0)), "az": zi, "jx": zi,
-                   "jy": zi, "a_fixed": z, "ulim": z, "ct": z, "n_max": z, "p0": z, "cp": zi,
-                   "cmax": z, "rate": z, "lag": z, "pos3": np.zeros((0, 3))}  # fmt: skip
-            state = {k: np.zeros(v) for k, v in (("xr", 12), ("w", 21), ("z", 3), ("e", 3),
-                     ("cs", 2), ("c", 0), ("angle", 0), ("load_now", 6), ("load", 6), ("c1", 0),
-                     ("a1", 0), ("l1", 6), ("y", 3), ("tau_cmd", 3), ("eta_h", 3), ("nu_h", 3),
-                     ("athrust", 3), ("aangle", 3), ("atau", 3), ("ascale", 2), ("v", 21),
-                     ("u", 21))}  # fmt: skip
-            state["flag"] = np.zeros(1, np.int64)
-            lp_prm, lp_state = cm.alloc_lp.lp_inputs(None)
-            prm.update(lp_prm)
-            prm["obs_ptr"], prm["obs_idx"] = cm.observer_pattern(z21, z21, z21)
-            state.update(lp_state)
-            rec, dst = np.zeros((n_out, 0)), None
-        else:
-            prm, state = got
-            rec, dst = controller.rec, state
-        prm["obs_F0v"], prm["obs_Fcv"], prm["obs_Fsv"] = cm.observer_values(
-            prm["F0"], prm["Fc"], prm["Fs"], prm["obs_ptr"], prm["obs_idx"]
-        )
-        cm.pack_dp(prm, state)  # the step's helpers take the packed arrays (dst: their views)
         fb = self.tanks.feedback
-        prm["H"] = np.ascontiguousarray(self.ls.H)
-        prm["Lw"] = np.ascontiguousarray(self.Lw) if fb else np.zeros((6, 6))
-        return (cm.DPParams(**{k: prm[k] for k in cm.DPParams._fields}),
-                cm.DPState(**{k: state[k] for k in cm.DPState._fields}), dst, rec)  # fmt: skip
+        return _compiled().dp_arrays(controller, n_out, self.dt, self.ls.H,
+                                     self.Lw if fb else np.zeros((6, 6)))  # fmt: skip
 
     # ------------------------------------------------------------------ march
     def march(

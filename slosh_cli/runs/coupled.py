@@ -499,7 +499,7 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
     if linear is not None:
         linear.record(0)
     n_out = n_steps // every + 1
-    dpd = None  # DP (models/dp.py): the controller in the numpy loop (kernels/nonlinear_coupled)
+    dpd = None  # DP (models/dp.py): the controller (kernels/closed_loop.py DPControl)
     dps = dp_from_case(case, setup.p_loaded)
     if dps is not None:
         ctl = DPControl(dps, dt, None, n_out)
@@ -507,11 +507,14 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
         y0 = [xl[0], xl[1], xl[5]]
         w0 = np.asarray(ctl.control(0.0, y0, [xl[6], xl[7], xl[11]], 0), float)
         dpd = {"ctl": ctl, "H": np.ascontiguousarray(ls.H), "t0": 0.0, "y": y0, "w": w0}
-    # the compiled loop steps one nonlinear tank, alone or with modal linear tanks; several
-    # nonlinear tanks, a directly solved linear tank (compressible, full) or the linear tanks'
-    # modal states of every row (keep_states): the numpy reference
-    compiled = (compiled is not False and len(tanks) == 1 and nc.nk.AVAILABLE and dpd is None
+    # the compiled loop steps one nonlinear tank, alone or with modal linear tanks, with DP or
+    # without; several nonlinear tanks, a directly solved linear tank (compressible, full), the
+    # linear tanks' modal states of every row (keep_states) or a DP loop the compiled loop does
+    # not hold (a set-point schedule): the numpy reference
+    compiled = (compiled is not False and len(tanks) == 1 and nc.nk.AVAILABLE
+                and (dpd is None or dpd["ctl"].compiled_inputs() is not None)
                 and (linear is None or (linear.all_modal and not keep_states)))  # fmt: skip
+    dpc = dst = None  # the compiled loop's DP arrays (kernels/compiled.py dp_arrays)
     tabs = (np.ascontiguousarray(tau) if tau is not None else np.zeros((0, 6)),
             np.ascontiguousarray(tau_wf) if tau_wf is not None else np.zeros((0, 6)),
             np.ascontiguousarray(env) if env is not None else np.zeros((0, 4)))  # fmt: skip
@@ -528,6 +531,8 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
         nc.wave_turns(wk, wv, dt)
         if linear is not None:  # after the start: the states are the consistent ones
             lmodes, lstate, _, lpack = nc.linear_pack(linear, ncol, 0)
+        if dpd is not None:  # the thrust's maps are the ship's H (the closure adds M_a M⁻¹ w)
+            dpp, dpst, dst, REC = cm.dp_arrays(dpd["ctl"], n_out, dt, ls.H, np.zeros((6, 6)))
     t_set = time.perf_counter() - t_set
     # row 0: the start
     nu_dot0 = ls.A[6:12] @ x[:, 0] + ls.B[6:12] @ u[:, 0]
@@ -606,9 +611,17 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
             lin_c = None
             if linear is not None:
                 lin_c = (lmodes, lstate, nc.linear_rows(lmodes, i1 - i))
+            if dst is not None:
+                dpc = (dpp, dpst, REC[i:i1])
             try:
                 nc.march(ship, x, u, g_n, g_m, lf, tw, tabs, prm, wv, wk, tk, states[0], out,
-                         m0, m1, i, linear=lin_c)  # fmt: skip
+                         m0, m1, i, linear=lin_c, dp=dpc)  # fmt: skip
+                while out[-1][4]:  # paused for an allocation by the reference's linear program
+                    dpd["ctl"].allocate_paused(dst)
+                    m_p = int(out[-1][4])
+                    out[-1][4] = 0
+                    nc.march(ship, x, u, g_n, g_m, lf, tw, tabs, prm, wv, wk, tk, states[0],
+                             out, m_p, m1, i, linear=lin_c, dp=dpc)  # fmt: skip
             except ZeroDivisionError:  # a singular modal matrix: the state left the numbers
                 stopped = (
                     tanks[0].name,
@@ -656,6 +669,8 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
     t_march = time.perf_counter() - t_march
     if compiled and linear is not None:
         linear.unpack(lpack)
+    if dst is not None:
+        dpd["ctl"].take_compiled(dst)
     out_d = nonlinear_result(tanks, meas_all, collected if sink is None else None, stopped,
                              setup)  # fmt: skip
     if keep_states:

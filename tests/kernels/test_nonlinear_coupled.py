@@ -17,6 +17,7 @@ from scipy.linalg import eigh
 from slosh_cli.config import Case, validate
 from slosh_cli.kernels import compiled as cm
 from slosh_cli.kernels import nonlinear_coupled as nc
+from slosh_cli.kernels.closed_loop import DPControl
 from slosh_cli.kernels.step import linear_step
 from slosh_cli.models.vessel import params_from_case
 from slosh_cli.runs.coupled import simulate_coupled
@@ -471,3 +472,98 @@ def test_consistency_compiled_mix_against_numpy_in_waves_wind_and_current():
             assert np.max(np.abs(ta[k] - v), initial=0.0) <= 1e-10 * scale, (name, k)
     assert np.max(np.abs(b["tanks"]["c"]["base_shear"])) > 0
     assert b["tanks"]["c"]["field_time"].size == 13
+
+
+# --------------------------------------------------------------------------- DP
+#: DP with the units of the vessel kernel's DP tests (tests/kernels/test_compiled.py), a set-point
+#: 30 m and 20° away (the allocation saturates: its linear program), and the simple form
+DP_UNITS = [
+    {"name": "bow1", "type": "tunnel", "position": [30.0, 0.0, 3.0], "max_thrust": 1.5e5},
+    {"name": "bow2", "type": "tunnel", "position": [26.0, 0.0, 3.0], "max_thrust": 1.5e5,
+     "pitch": "controllable"},
+    {"name": "az_port", "type": "azimuth", "position": [-37.8, -5.0, 4.0], "max_thrust": 3.0e5},
+    {"name": "az_stbd", "type": "azimuth", "position": [-37.8, 5.0, 4.0], "max_thrust": 3.0e5},
+]  # fmt: skip
+DP_FAR = {"setpoint": [30.0, -10.0, 20.0], "reference": {"enabled": False}}
+DP_THRUSTERS = {
+    "units-saturated": {"units": DP_UNITS, "dp": DP_FAR},
+    "units-reference-model": {"units": DP_UNITS},
+    "box-unfiltered": {"max_force": [3.0e5, 1.2e5, 9.7e6],
+                       "dp": {**DP_FAR, "observer": {"enabled": False}}},
+}  # fmt: skip
+DP_KEYS = ("eta", "nu", "nu_dot", "tau_tanks", "eta_wf", "tau_command", "tau_allocated",
+           "tau_delivered", "eta_ref", "eta_hat", "nu_hat", "bias_hat", "thrust", "angle",
+           "tau_thrust")  # fmt: skip
+
+
+def _dp_case(thrusters, duration=2.0, linear_too=False):
+    """supply80 with the baseline's slack oil tank nonlinear (12 modes; ``linear_too``: and the
+    damped linear cylinder of the mix test above) in irregular beam waves, wind and current
+    under DP (``thrusters``), heeled 0.1 rad, Δt = 0.02 s."""
+    tanks = [{"name": "t", "model": "nonlinear", "fill": 0.5, "position": [0, 0, 1.5],
+              "geometry": {"type": "rectangular", "length": 50.0, "width": 12.0, "height": 8.0},
+              "liquid": {"density": 820.0}, "nonlinear": {"transverse": 12},
+              "probes": [[0.0, 5.9]]}]  # fmt: skip
+    if linear_too:
+        tanks.append({"name": "c", "fill": 0.4, "position": [-31.0, 0, 1.5], "damping": 0.02,
+                      "geometry": {"type": "cylinder", "radius": 2.5, "height": 5.0},
+                      "probes": [[0.0, 2.4]]})  # fmt: skip
+    return validate(Case, {
+        "name": "w", "simulation": {"duration": duration, "dt": 0.02, "seed": 3, "ramp": 0.0},
+        "vessel": {"database": "supply80", "initial": {"eta": [0, 0.3, 0, 0.1, 0, 0]}},
+        "tanks": tanks, "thrusters": thrusters,
+        "environment": {"waves": {"spectrum": "jonswap", "hs": 3.0, "tp": 8.7,
+                                  "direction_deg": 90},
+                        "wind": {"speed": 13.79, "direction_deg": 90},
+                        "current": {"speed": 0.5, "direction_deg": 90}},
+    })  # fmt: skip
+
+
+def _same_runs(a, b, tanks=("t",)):
+    assert a["attrs"]["kernel_loop"] == "compiled" and b["attrs"]["kernel_loop"] == "numpy"
+    for k in DP_KEYS:
+        scale = np.max(np.abs(b[k]))
+        assert np.max(np.abs(a[k] - b[k])) <= 1e-10 * scale, k
+    for name in tanks:
+        ta, tb = a["tanks"][name], b["tanks"][name]
+        for k, v in tb.items():
+            scale = np.max(np.abs(v)) if np.size(v) else 0.0
+            assert np.max(np.abs(ta[k] - v), initial=0.0) <= 1e-10 * scale, (name, k)
+
+
+@pytest.mark.parametrize("kind", list(DP_THRUSTERS))
+def test_consistency_compiled_dp_with_a_nonlinear_tank_equals_the_numpy_loop(kind):
+    """The DP loop (reference model or none, observer or none, PID with anti-windup, allocation
+    with saturation, actuator lags and rate limits) in the compiled loop of a ship with a
+    nonlinear tank, 100 steps in waves, wind and current: equal to the numpy loop with
+    DPControl (rtol 1e-10) — the vessel rows, the DP histories, the tank's rows; the thrust
+    acts (and, set 30 m away, saturates the allocation)."""
+    case = _dp_case(DP_THRUSTERS[kind])
+    a = simulate_coupled(case, compiled=True)
+    b = simulate_coupled(case, compiled=False)
+    _same_runs(a, b)
+    assert np.max(np.abs(b["tau_thrust"][:, 1])) > 1e4
+    if kind != "units-reference-model":
+        assert np.abs(b["tau_allocated"] - b["tau_command"]).max() > 1e4
+
+
+def test_consistency_compiled_dp_with_a_mix_and_the_paused_allocation(monkeypatch):
+    """The nonlinear tank with a linear cylinder (its modes in the compiled loop) under DP with
+    the saturating units, the compiled linear program off: the compiled loop pauses for the
+    reference's allocation (HiGHS) and goes on from the step it stopped at — equal to the numpy
+    loop (rtol 1e-10) with both tanks' rows."""
+    case = _dp_case(DP_THRUSTERS["units-saturated"], linear_too=True)
+    b = simulate_coupled(case, compiled=False)
+    monkeypatch.setattr(DPControl, "compiled_lp", False)
+    paused = []
+    allocate = DPControl.allocate_paused
+
+    def counted(self, st):
+        paused.append(1)
+        allocate(self, st)
+
+    monkeypatch.setattr(DPControl, "allocate_paused", counted)
+    a = simulate_coupled(case, compiled=True)
+    _same_runs(a, b, tanks=("t", "c"))
+    assert len(paused) > 10  # the loop paused, and went on
+    assert np.abs(b["tau_allocated"] - b["tau_command"]).max() > 1e4

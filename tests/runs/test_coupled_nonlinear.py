@@ -328,9 +328,9 @@ def test_dp_with_a_nonlinear_tank_at_small_amplitude_is_dp_with_the_linear_tank(
     """Consistency with the linear model under DP: supply80 holding station (the simple
     thrusters) in 5 cm beam waves at 0.55 rad/s with the 20 × 12 m oil tank at 30 %: the steady
     amplitudes of sway, roll, the wall probe's elevation, the base shear and the sway thrust of
-    the nonlinear tank (24 modes, the numpy loop with the controller) equal the linear FE
-    tank's (mesh 0.5 m, the vessel kernel's DP loop) within 1 %; the run carries the DP
-    histories."""
+    the nonlinear tank (24 modes, the compiled nonlinear loop with the controller) equal the
+    linear FE tank's (mesh 0.5 m, the vessel kernel's DP loop) within 1 %; the run carries the
+    DP histories."""
     w = 0.55
     amps = {}
     for model, extra in (("linear", {"mesh": {"size": 0.5}}),
@@ -345,6 +345,7 @@ def test_dp_with_a_nonlinear_tank_at_small_amplitude_is_dp_with_the_linear_tank(
                   tk["base_shear"][:, 1], out["tau_thrust"][:, 1]]  # fmt: skip
         amps[model] = np.array([_fit(t[sel], y[sel], w) for y in series])
         assert out["tau_thrust"].shape[0] == t.size
+        assert out["attrs"].get("kernel_loop", "compiled") == "compiled"
     assert amps["linear"][4] > 0  # the thrusters act
     err = np.abs(amps["nonlinear"] / amps["linear"] - 1)
     assert np.all(err < 0.01), err
@@ -352,13 +353,15 @@ def test_dp_with_a_nonlinear_tank_at_small_amplitude_is_dp_with_the_linear_tank(
 
 def test_the_mixed_example_under_dp_runs(tmp_path, capsys):
     """The mixed example with DP (the refusal is gone): `slosh check` and a 4-s `slosh run`
-    exit 0, the file has the thrusters' histories, both kinds of tank group and the DP-sloshing
-    screening of each (on the case's linear copy)."""
+    (no plots: the other `slosh run` tests of this file draw them) exit 0, the file has
+    the thrusters' histories, both kinds of tank group and the DP-sloshing screening of each (on
+    the case's linear copy); the compiled nonlinear loop ran it."""
     text = (
         MIXED.read_text()
         .replace(
             "environment:",
-            "thrusters: {enabled: true, max_force: [3.0e5, 1.2e5, 9.7e6]}\nenvironment:",
+            "thrusters: {enabled: true, max_force: [3.0e5, 1.2e5, 9.7e6]}\n"
+            "outputs: {plots: false}\nenvironment:",
         )
         .replace("simulation: {duration: 600.0,", "simulation: {duration: 4.0,")
     )
@@ -368,7 +371,7 @@ def test_the_mixed_example_under_dp_runs(tmp_path, capsys):
     assert main(["run", str(path), "-o", str(tmp_path / "o"), "-q"]) == 0, capsys.readouterr().err
     (h5,) = (tmp_path / "o").glob("*.h5")
     with h5py.File(h5) as f:
-        assert "thrusters" in f and f["coupling"].attrs["kernel_loop"] == "numpy"
+        assert "thrusters" in f and f["coupling"].attrs["kernel_loop"] == "compiled"
         assert len([k for k in f["tanks"]]) == 2
         # the DP-sloshing screening ran on the linear copy, for both tanks
         for name in f["tanks"]:
