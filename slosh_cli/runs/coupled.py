@@ -88,8 +88,8 @@ def simulate_coupled(
                 duration=duration, block=block)  # fmt: skip
         return simulate_coupled_nonlinear(case, progress, base_dir=base_dir, setup=setup,
                                           sink=sink, duration=duration, block=block,
-                                          compiled=compiled,
-                                          keep_states=keep_states)  # fmt: skip
+                                          compiled=compiled, keep_states=keep_states,
+                                          dp_histories=dp_histories)  # fmt: skip
     setup = setup or build_coupled(case, base_dir)
     sim = case.simulation
     T = sim.duration if duration is None else float(duration)
@@ -336,9 +336,7 @@ def run_coupled_case(case, out_path, progress=None, *, base_dir=None) -> Path:
             _write_uncoupled_reference(w, case, ref, base_dir)
         for name, (sattrs, _) in screened.items():
             w.file[f"tanks/{name}"].attrs.update(sattrs)
-        if "setpoint" in H:  # DP: the linear loop's histories came with the rows (streamed)
-            for name, a in dp_rows(H).items():  # the nonlinear tanks' loop: here, at the end
-                w.add_static(name, a)
+        if "setpoint" in H:  # DP: the histories came with the rows (streamed), the statics here
             write_thruster_statics(w, H, case)
         if progress is not None:
             progress(n_steps, n_steps)
@@ -431,7 +429,8 @@ def _nonlinear(case) -> bool:
 
 def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None, sink=None,
                                duration=None, block: int = 4096, compiled=None,
-                               keep_states: bool = False) -> dict:  # fmt: skip
+                               keep_states: bool = False,
+                               dp_histories: bool = True) -> dict:  # fmt: skip
     """:func:`simulate_coupled` for a ship with nonlinear tanks, and linear ones if the case
     mixes them (their :class:`~slosh_cli.kernels.tank_set.TankSet` closure in the same step):
     the step of :mod:`slosh_cli.kernels.nonlinear_coupled` (compiled for one nonlinear tank,
@@ -596,6 +595,8 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
             _linear_rows(linear, setup.runs, i0, i1, every * dt, tank_rows, tank_fields,
                          kept_lin if keep_states else None)  # fmt: skip
         if sink is not None:
+            if dpd is not None and dp_histories:  # the DP histories of these rows, by path
+                rows.update(dp_rows(dpd["ctl"].history_rows(i0, i1)))
             sink(t, rows, tank_rows, tank_fields)
         else:
             collect_rows(collected, t, rows, tank_rows, tank_fields)
@@ -706,8 +707,8 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
         "setup_kernel_s": t_set,
         "march_s": t_march,
     }  # fmt: skip
-    if dpd is not None:
-        _dp_outputs(out_d, dpd["ctl"], dps)
+    if dpd is not None:  # streamed: the sink had the histories block by block
+        _dp_outputs(out_d, dpd["ctl"], dps, histories=sink is None and dp_histories)
     out_d["ship"] = ship_attrs(setup.p_loaded)
     return out_d
 

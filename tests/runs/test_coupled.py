@@ -537,14 +537,17 @@ def test_consistency_the_unforced_modes_left_out_change_no_result(monkeypatch):
         assert scale > 0 and np.abs(x - y).max() <= 1e-9 * scale
 
 
-def test_consistency_a_coupled_dp_file_holds_the_loops_histories_streamed(tmp_path):
+@pytest.mark.parametrize("model", ["linear", "nonlinear"])
+def test_consistency_a_coupled_dp_file_holds_the_loops_histories_streamed(tmp_path, model):
     """A coupled DP run writes its thruster histories block by block as the rows are made
     (resizable datasets, the vessel's rows), not from the whole history after the march: the
     file's rows are those of the same run kept in memory (``simulate_coupled`` without a
     sink), over two blocks of rows (5 001 of them), and on the file's own time rows; without
-    ``dp_histories`` there are none."""
+    ``dp_histories`` there are none — with the linear tank (the vessel kernel's loop) and with
+    the tank nonlinear (the nonlinear step's loop)."""
     root = Path(__file__).resolve().parents[2] / "cases"
     d = yaml.safe_load((root / "supply80_coupled_tank.yaml").read_text())
+    d["tanks"][0]["model"] = model
     d["thrusters"] = yaml.safe_load((root / "paper" / "supply80_dp.yaml").read_text())["thrusters"]
     d["simulation"]["duration"] = 100.0
     d["simulation"]["output_every"] = 1
