@@ -97,7 +97,7 @@ def storm(hours: float = 3.0, hs: float | None = None) -> dict:
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _reps_closure(P, beta, bd, om, dt, lam, reps):
     acc = 0.0
     for _ in range(reps):
@@ -105,7 +105,7 @@ def _reps_closure(P, beta, bd, om, dt, lam, reps):
     return acc
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _reps_surface(P, s, reps):
     acc = 0.0
     for _ in range(reps):
@@ -113,7 +113,7 @@ def _reps_surface(P, s, reps):
     return acc
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _reps_kinematic(P, s, bd, reps):
     su = nk._surface(P, s, True)
     n = bd.shape[0]
@@ -126,7 +126,7 @@ def _reps_kinematic(P, s, bd, reps):
     return acc
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _reps_acceleration(P, s, reps):
     su = nk._surface(P, s, True)
     A = nk.kinematic_matrix(P, su[1], su[2], su[3], su[4], su[7])
@@ -136,7 +136,7 @@ def _reps_acceleration(P, s, reps):
     return acc
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _reps_split(P, s, om, reps):
     b, H, bd, G, zt, psz, _, _, _ = nk.acceleration(P, s)
     acc = 0.0
@@ -145,7 +145,7 @@ def _reps_split(P, s, om, reps):
     return acc
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _reps_derivative(P, s, reps):
     q = np.zeros(6)
     q[1] = 0.5

@@ -140,7 +140,7 @@ def lp_work(n: int) -> dict:
             "stats": np.zeros(4, np.int64)}  # fmt: skip
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def set_equalities(BT, fixed, g, E, f):
     """The scaled equality rows E x = f of the program τ = fixed + σ g (module docstring; the
     scaling r of the reference: max(|fixed| + |g|, 10⁻³ Σ_j |BT_ij|) per row)."""
@@ -157,7 +157,7 @@ def set_equalities(BT, fixed, g, E, f):
         f[i] = fixed[i] / r
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _row(E, G, f, h, w, out):
     """Row w of the combined numbering (0–2 equalities, 3 + r inequality r) into ``out``;
     returns its right-hand side."""
@@ -170,7 +170,7 @@ def _row(E, G, f, h, w, out):
     return h[w - 3]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _invert(A, Ai):
     """Ai = A⁻¹ by Gauss–Jordan with partial pivoting (A is overwritten); False if singular."""
     n = A.shape[0]
@@ -203,7 +203,7 @@ def _invert(A, Ai):
     return True
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _vertex(Ai, b, x):
     """x = A_W⁻¹ b_W."""
     n = x.size
@@ -214,7 +214,7 @@ def _vertex(Ai, b, x):
         x[i] = t
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _multipliers(Ai, c, lam):
     """λ = −A_W⁻ᵀ c (c + A_Wᵀ λ = 0; λ ≥ 0 on the active inequalities at an optimum)."""
     n = c.size
@@ -225,7 +225,7 @@ def _multipliers(Ai, c, lam):
         lam[i] = -t
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _exchange(Ai, pos, a, tmp):
     """A_W⁻¹ after row ``pos`` of A_W is replaced by ``a`` (rank-one update; ``tmp`` (n,))."""
     n = a.size
@@ -243,7 +243,7 @@ def _exchange(Ai, pos, a, tmp):
                 Ai[i, j] -= ci * tmp[j]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _factor(E, G, f, h, W, A, Ai, b):
     """A_W, its inverse and b_W for the basis W; False if singular."""
     n = W.size
@@ -252,7 +252,7 @@ def _factor(E, G, f, h, W, A, Ai, b):
     return _invert(A, Ai)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _violation(G, h, x, W, active):
     """The largest violation max_r (G_r x − h_r) over the inactive rows and its row (−1: none
     above TOL_P); ``active`` (p,) bool marks the rows of W."""
@@ -268,7 +268,7 @@ def _violation(G, h, x, W, active):
     return arg
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _iterate(E, G, f, h, c, W, A, Ai, vec, active, stats):
     """Primal or dual active-set steps from the factored basis W to an optimum: OPTIMAL,
     INFEASIBLE (dual steps found no row to drop) or FAILED (neither primal nor dual feasible,
@@ -353,7 +353,7 @@ def _iterate(E, G, f, h, c, W, A, Ai, vec, active, stats):
     return FAILED
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _attempt(E, G, f, h, c, W, A, Ai, vec, active, stats):
     """Factor the basis W and iterate (FAILED when singular)."""
     for r in range(active.size):
@@ -367,7 +367,7 @@ def _attempt(E, G, f, h, c, W, A, Ai, vec, active, stats):
     return _iterate(E, G, f, h, c, W, A, Ai, vec, active, stats)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _refine(E, G, f, h, W, A, Ai, vec, fresh):
     """x = A_W⁻¹ b_W from a fresh factorisation (``fresh``: the inverse is one already, no
     exchange since), plus one step of iterative refinement."""
@@ -389,7 +389,7 @@ def _refine(E, G, f, h, W, A, Ai, vec, fresh):
         x[i] += t
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def solve_lp(G, h, c, BT, fixed, g, W, cold, E, f, A, Ai, vec, active, stats):
     """max σ (with the effort term) s.t. τ = fixed + σ g, the limits (module docstring), from
     the warm basis W (updated in place; W[0] < 0: none). Returns the status; the optimum x in
@@ -412,7 +412,7 @@ def solve_lp(G, h, c, BT, fixed, g, W, cold, E, f, A, Ai, vec, active, stats):
     return st
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _phase1(G, h, BT, fixed, g, cold, Wy, stats):
     """A first vertex of the yaw program τ = fixed + σ g (fixed = [0, 0, N]) into ``Wy``: the
     auxiliary program max β s.t. τ = σ g + β fixed, 0 ≤ σ, β ≤ 1, over [v, s, σ, β], from x = 0
@@ -465,7 +465,7 @@ def _phase1(G, h, BT, fixed, g, cold, Wy, stats):
     return OPTIMAL
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def saturated(G, h, c, BT, cold, t0, t1, t2, yaw_first, Wy, Wb, E, f, A, Ai, vec, active,
               stats, u, T):  # fmt: skip
     """The saturated allocation of :meth:`slosh_cli.vessel.allocation.Allocator.allocate_list`
@@ -513,7 +513,7 @@ def saturated(G, h, c, BT, cold, t0, t1, t2, yaw_first, Wy, Wb, E, f, A, Ai, vec
     return a, b
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def unit_commands(u, az, jx, jy, a_fixed, ulim, prev_angle, Bt, thrust, angle, tau):
     """After the program (:meth:`~slosh_cli.vessel.allocation.Allocator.allocate_list`): the
     round-off above a limit removed from ``u`` (``_shrink``: each unit's components scaled by

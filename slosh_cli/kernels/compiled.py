@@ -14,6 +14,15 @@ reference): Coriolis–centripetal terms (Fossen 2011 eq. 3.56 form) on ν_LF an
 cross-flow drag (Faltinsen 1990 ch. 5), Blendermann (1994) wind loads, D_L ν_c, quadratic roll
 damping, and the zyx kinematics (Fossen 2011 eqs. 2.18, 2.28). Its parameters are packed by
 :func:`pack_nonlinear`.
+
+Every kernel states its ``fastmath`` flag (tests/kernels/test_flags.py). numba gives a function
+that does not state it the flag of the caller that compiles it first, and keeps that version for
+every later caller and in its cache: the helpers shared by this loop (fast-math) and the
+nonlinear step's (:mod:`slosh_cli.kernels.nonlinear_coupled`, without) — the DP loop, the ship's
+nonlinear input, the allocation's linear program — then changed their rounding with the order in
+which a process (or the cache's history) compiled the two loops, and a saturated DP run's
+history by 1e-4 of its scale. Those here and in :mod:`~slosh_cli.kernels.alloc_lp` are
+fast-math, as this loop compiled them; the nonlinear tank's and the nonlinear step's are not.
 """
 
 from __future__ import annotations
@@ -77,7 +86,7 @@ def pack_nonlinear(p) -> np.ndarray:
     return v
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _crossflow(a, b, length):
     """∫|s|s dx, ∫x|s|s dx over x ∈ [−L/2, L/2] for s = a + b x (closed form;
     :func:`slosh_cli.environment.current._crossflow_integrals`)."""
@@ -92,7 +101,7 @@ def _crossflow(a, b, length):
     return (p02 - p01) / b, (p12 - p11) / (b * b)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def nonlinear(x, vc, bc, vw, bw, wf, prm, out):
     """u_nl = [J(η)ν − ν, τ_nl] (12,) into ``out`` for x = [η, ν] (≥ 12) [m, rad; m/s, rad/s],
     the current and wind speed [m/s] and earth direction [rad], the WF velocity ``wf`` (6,)
@@ -173,7 +182,7 @@ def nonlinear(x, vc, bc, vw, bw, wf, prm, out):
             out[11] -= (x1 * a1y - y1 * a1x) + (p2 * a2y - q2 * a2x)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _row6(prm, base, i, u, v, w, p, q, r, uc, vcb, cur):
     """Row i of the 6 × 6 matrix at ``prm[base:]`` times ν (:func:`nonlinear`); with ``cur``
     minus its first two columns times the current (u_c, v_c)."""
@@ -1059,7 +1068,7 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
             return
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _lf_pose(x, ncol, out):
     """η_LF = η − η_WF (:func:`slosh_cli.kernels.step.lf_pose`)."""
     for i in range(6):
@@ -1256,7 +1265,7 @@ def dp_arrays(controller, n_out: int, dt: float, H, Lw) -> tuple:
             DPState(**{k: state[k] for k in DPState._fields}), dst, rec)  # fmt: skip
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _dp_advance(has_obs, units, obs, oidx, dsv, dus, m):
     """After the vessel step (:meth:`slosh_cli.kernels.closed_loop.DPControl.advance`): the
     observer by one RK4 step with the measurement y of the last control and the load delivered
@@ -1298,7 +1307,7 @@ def _dp_advance(has_obs, units, obs, oidx, dsv, dus, m):
             dsv[_LNOW + i] = dsv[_L1 + i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _mv21(obs, oidx, dsv, xo, oo):
     """dsv[oo:oo + 21] = F dsv[xo:xo + 21] over the entries of F's pattern (row i: the values
     ``obs[3, ptr[i]:ptr[i + 1]]`` at the columns ``idx[ptr[i]:ptr[i + 1]]``, in order;
@@ -1311,7 +1320,7 @@ def _mv21(obs, oidx, dsv, xo, oo):
         dsv[oo + i] = t
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _dp_command(ref_model, has_obs, units, yaw_first, dpf, dut, dpk, dsv, dus, y0, y1, y5, n0,
                 n1, n5):  # fmt: skip
     """The first half of a control (:meth:`slosh_cli.kernels.closed_loop.DPControl.control`):
@@ -1415,7 +1424,7 @@ def _dp_command(ref_model, has_obs, units, yaw_first, dpf, dut, dpk, dsv, dus, y
     return True
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _dp_saturated(dp, s):
     """The allocation of the command ``tau_cmd`` that :func:`_dp_command` found beyond a unit's
     limit: the linear program of :meth:`slosh_cli.vessel.allocation.Allocator.allocate_list`
@@ -1438,7 +1447,7 @@ def _dp_saturated(dp, s):
     return True
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, fastmath=True, error_model="numpy")
 def _dp_finish(dt, units, has_obs, dpf, dut, dsv, dus, rec, row):
     """The second half of a control: the PID integral with its anti-windup
     (:meth:`slosh_cli.vessel.dp.PIDController.integrate`), the actuators over the step

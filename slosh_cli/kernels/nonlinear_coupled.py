@@ -93,14 +93,14 @@ NLTank = namedtuple("NLTank", "P Sa Sx Tb lam upright lin")
 
 
 # --------------------------------------------------------------------------- the tank's pieces
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def tank_closure(P, beta_s, bd_s, omega, dt, lam):
     """:func:`tank_closure_step` without the previous acceleration (β̈_n = 0: exact for dt = 0,
     the instantaneous relation)."""
     return tank_closure_step(P, beta_s, bd_s, omega, dt, lam, np.zeros(beta_s.shape[0]))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def tank_closure_step(P, beta_s, bd_s, omega, dt, lam, bdd_n):
     """The tank's part of one step at the predictors β*, β̇* (module docstring): (M_I (6 × 6),
     L₀ (6), bN (N), HN (N × 6)) with β̈_{n+1} = bN + HN q_{n+1} and the load on the tank
@@ -223,7 +223,7 @@ def tank_closure_numpy(box, beta_s, bd_s, omega, dt, lam, bdd_n=None):
 
 
 # --------------------------------------------------------------------------- compiled march
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _closure_consts(A12, B12, Q, Sa, Sx, W, V, U):
     """The constant parts of the step's 6 × 6 closure (docs/coupling.md §3), with
     T = T_b M_I the step's load map: M_a = T S_a, M_x = T S_x and K = I − M_a (A₆ Q_τ + M⁻¹) −
@@ -257,7 +257,7 @@ def _closure_consts(A12, B12, Q, Sa, Sx, W, V, U):
             U[i, j] = s
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _closure_matrix(Tb, MI, W, KLc, T6, K, piv):
     """T = T_b M_I and the LU of K = I − T W − K_lin (:func:`_closure_consts`; K_lin = ``KLc``
     the linear tanks' constant part, :func:`_linear_consts`), in place."""
@@ -277,7 +277,7 @@ def _closure_matrix(Tb, MI, W, KLc, T6, K, piv):
     nk._lu(K, piv)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _closure_rhs(T6, V, U, LcL, LuL, xc, uc, t0, y6, out):
     """out = t0 + T (V xc + U uc) + L_c,lin xc + L_u,lin uc: the closure's right-hand side
     (:func:`_closure_consts`, :func:`_linear_consts`); ``y6`` work (6)."""
@@ -300,7 +300,7 @@ def _closure_rhs(T6, V, U, LcL, LuL, xc, uc, t0, y6, out):
         out[i] = s
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _linear_consts(A12, B12, Q, lt, KLc, LcL, LuL):
     """The linear tanks' closure in the step's 6 × 6 system (docs/coupling.md §3), constant:
     with M_a = Σ_t T_b,t M_q S_a,t, M_x = Σ_t T_b,t M_q S_x,t (body axes about CO; ``lt`` the
@@ -361,7 +361,7 @@ def march(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out, m0, 
                 *linear, *dp)  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out, m0, m1, row0,
                 lt, lst, lout, dpp, dps, DPR):  # fmt: skip
     """Steps m0 … m1 − 1 of the coupled ship + one nonlinear tank (module docstring), states
@@ -828,7 +828,7 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
             return
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _lf_pose_c(x, ncol, out):
     """η_LF = η − η_WF (:func:`slosh_cli.kernels.step.lf_pose`)."""
     for i in range(6):
@@ -843,7 +843,7 @@ def _lf_pose_c(x, ncol, out):
         out[i] -= x[i, 1]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _row_measures(P, beta, bd, out, work):
     """The validity measures of the surface β moving at β̇ (:data:`slosh_cli.kernels.
     nonlinear_tank.MEASURES`) into ``out``; ``work`` (3 × M) for ζ, ζ_x, ζ_y."""

@@ -105,7 +105,7 @@ def pack(box: BoxModes) -> tuple:
     )
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _rates(P, zx, zy, bd, out):
     """The damping rates γ (N) [1/s] of the potential amplitudes, Ṙ = … − γ R
     (:func:`slosh_cli.tank.nonlinear.model.damping_rates`): γ_i = 2ζ_iω_i + min(ν_t κ_i²,
@@ -141,7 +141,7 @@ def _rates(P, zx, zy, bd, out):
 
 
 # --------------------------------------------------------------------------- small dense LU
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _lu(A, piv):
     """In-place LU with partial pivoting (Doolittle): A → L\\U, piv the row order."""
     n = A.shape[0]
@@ -171,7 +171,7 @@ def _lu(A, piv):
                     A[i, j] -= f * A[k, j]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _solve(LU, piv, b, out):
     """out = A⁻¹ b for A = P⁻¹ L U (:func:`_lu`)."""
     n = LU.shape[0]
@@ -187,7 +187,7 @@ def _solve(LU, piv, b, out):
         out[i] = s / LU[i, i]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _solve_t(LU, piv, b, out):
     """out = A⁻ᵀ b for A = P⁻¹ L U: Uᵀ Lᵀ P out = b."""
     n = LU.shape[0]
@@ -313,7 +313,7 @@ def _surface(P, s, rot):
     return zeta, zx, zy, C, S, B, piv, WF, u, v, wz, psi, psz
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _forcing(P, s, zeta, WF, psi, rot):
     """G (N × 6) at the surface (:func:`slosh_cli.tank.nonlinear.model.forcing_matrix`)."""
     (kappa, t2, norm, F, Fx, Fy, w, x, y, mu, Sr, Sp, psiz_c, J0, Gx, Gy, tail, pair, scal,
@@ -341,7 +341,7 @@ def _forcing(P, s, zeta, WF, psi, rot):
     return G
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _flux(F, C, w, zx, zy, u, v, wz, out):
     """(A R)_n = ∫ φ_n (w_z − ζ_x u − ζ_y v) dA."""
     n, m = F.shape
@@ -352,7 +352,7 @@ def _flux(F, C, w, zx, zy, u, v, wz, out):
         out[i] = acc
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def derivative(P, s, q):
     """ds/dt = [β̇, Ṙ] (:func:`slosh_cli.tank.nonlinear.model.derivative`)."""
     rot = q[3] != 0.0 or q[4] != 0.0 or q[5] != 0.0
@@ -362,7 +362,7 @@ def derivative(P, s, q):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _derivative_at(P, s, q, surf, rot, out):
     """ds/dt = [β̇, Ṙ] into ``out`` at the surface fields ``surf`` of s (:func:`_surface`)."""
     n = P[3].shape[0]
@@ -396,7 +396,7 @@ def _derivative_at(P, s, q, surf, rot, out):
     out[n:] = rd
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def kinematic_matrix(P, zx, zy, C, S, WF):
     """A (N × N) of the kinematic equation A R = Bᵀ β̇ at the surface fields of :func:`_surface`:
     A_nk = ∫ φ_n (∂_zφ_k − ∇ζ·∇φ_k)|_s dA = Σ_j w_j F_nj C_nj T_kj,
@@ -412,7 +412,7 @@ def kinematic_matrix(P, zx, zy, C, S, WF):
     return np.dot(WP, T.T)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def potential(P, beta, bd):
     """R (N) [m²/s] of the surface β (N) [m] moving at β̇ (N) [m/s]: A(β) R = B(β)ᵀ β̇ (the
     kinematic equation; A_nk = ∫ φ_n (∂_zφ_k − ∇ζ·∇φ_k)|_s dA, (Bᵀβ̇)_n = ∫ φ_n|_s ζ_t dA)."""
@@ -426,7 +426,7 @@ def potential(P, beta, bd):
     return R
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _kinematic_solve(P, A, C, WF, bd, R):
     """R = A⁻¹ Bᵀ β̇ into ``R`` ((Bᵀβ̇)_n = Σ_j w_j F_nj C_nj ζ_t,j, ζ_t = Σ_i β̇_i F_i); A kept."""
     F = P[3]
@@ -447,7 +447,7 @@ def _kinematic_solve(P, A, C, WF, bd, R):
     _solve(AL, pv, rhs, R)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def acceleration(P, s):
     """(b, H, β̇, G, ζ_t, ∂Ψ/∂z, ζ, ζ_x, ζ_y): β̈ = b + H q
     (:func:`slosh_cli.tank.nonlinear.model.acceleration`)."""
@@ -456,7 +456,7 @@ def acceleration(P, s):
                                                         surf[7]))  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def acceleration_at(P, s, surf, A):
     """:func:`acceleration` at the surface fields ``surf`` of s (:func:`_surface`, rotations
     on) and its kinematic matrix A (:func:`kinematic_matrix`): A applied to the seven columns
@@ -526,14 +526,14 @@ def acceleration_at(P, s, surf, A):
     return b, H, bd, G, zt, psz, zeta, zx, zy
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _cross(a, b):
     return np.array(
         [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
     )
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _split(P, s, omega, b, H, bd, G, zt, psz):
     """(M_I, L₀) from an :func:`acceleration` result (:func:`load_split`)."""
     F = P[3]
@@ -606,7 +606,7 @@ def _split(P, s, omega, b, H, bd, G, zt, psz):
     return MI, L0
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def load_split(P, s, omega):
     """(M_I (6 × 6), L₀ (6)): the load of the liquid on the tank L = M_I q + L₀, tank axes about
     the bottom centre, weight included (:func:`slosh_cli.tank.nonlinear.model.load_split`)."""
@@ -614,7 +614,7 @@ def load_split(P, s, omega):
     return _split(P, s, omega, b, H, bd, G, zt, psz)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _measures(P, s, bd, zeta, zx, zy, out):
     norm = P[2]
     tail = P[16]
@@ -654,7 +654,7 @@ def _measures(P, s, bd, zeta, zx, zy, out):
             out[4] = abs(a * bd[pair[1]] - c * bd[pair[0]]) / den
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def rk4_step(P, s, dt, q0, qh, q1):
     """One classical RK4 step of Δt [s] from s under q at t, t + Δt/2, t + Δt (6 each)."""
     k1 = derivative(P, s, q0)
@@ -664,7 +664,7 @@ def rk4_step(P, s, dt, q0, qh, q1):
     return s + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def advance(P, s0, dt, Q, W, with_loads):
     """n = (len(Q) − 1)/2 RK4 steps of Δt [s] from s0 under the rigid accelerations Q
     ((2n + 1) × 6, tank axes, the linear model's q at t₀ + k Δt/2) and angular velocities W
@@ -788,7 +788,7 @@ def pressure_points(box: BoxModes, xyz) -> tuple:
             xyz)  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def pressure_rows(P, states, q, pts, out):
     """The dynamic pressure (rows × points) [Pa] over the upright hydrostatic ρ g (h − z) into
     ``out``, at the points of ``pts`` (:func:`pressure_points`), of the rows of states
@@ -802,7 +802,7 @@ def pressure_rows(P, states, q, pts, out):
         _pressure_row(P, s, q[k], _surface(P, s, True), pts, ds, out[k])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def pressure_rows_of_rates(P, beta, beta_dot, q, pts, R_out, out):
     """:func:`pressure_rows` of the rows of amplitudes ``beta`` and rates ``beta_dot``
     (rows × N; the coupled step's states): R from the kinematic equation (:func:`potential`,
@@ -834,7 +834,7 @@ def pressure_rows_of_rates(P, beta, beta_dot, q, pts, R_out, out):
         _pressure_row(P, s, q[k], surf, pts, ds, out[k])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _pressure_row(P, s, qk, surf, pts, ds, out):
     """One row of :func:`pressure_rows` at the surface fields ``surf`` of s into ``out``
     (``ds``: work, 2N)."""
