@@ -618,17 +618,8 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
     dpon = dpp.on
     wdp, lnow = dps.load, dps.load_now  # the thrust held over the step, and at its start
     dpH, dpLw = dpp.H, dpp.Lw
-    # the DP loop's packed arrays as locals (pack_dp): the helpers take a few arrays, not the
-    # ≈ 80 of the tuples (numba counts the references of each, in and out, ≈ 20 ns: every step)
-    dp_obs, dp_units, dp_ref, dp_yaw, dp_dt = dpp.has_obs, dpp.units, dpp.ref_model, \
-        dpp.yaw_first, dpp.dt  # fmt: skip
-    dp_f, dp_ut, dp_k, dp_ob, dp_oi = dpp.dpf, dpp.dut, dpp.dpk, dpp.obs, dpp.oidx
-    dp_sv, dp_us = dps.dsv, dps.dus
-    dp_m = dp_ut.shape[1]
-    if dpon and dps.flag[0] == 2:  # resumed with the allocation the caller made: the control
-        row_ = m0 // output_every - row0 if m0 % output_every == 0 else -1
-        _dp_finish(dp_dt, dp_units, dp_obs, dp_f, dp_ut, dp_sv, dp_us, DPR, row_)
-        dps.flag[0] = 0
+    dp_obs, dp_units, dp_ref, dp_yaw, dp_dt, dp_f, dp_ut, dp_k, dp_ob, dp_oi, dp_sv, dp_us, \
+        dp_m = _dp_start(dpp, dps, DPR, m0, output_every, row0)  # fmt: skip
     pause = False
     n = Phi.shape[0]
     # the columns of the state maps that can be nonzero: the tanks' rigid motion and wall loads
@@ -1263,6 +1254,23 @@ def dp_arrays(controller, n_out: int, dt: float, H, Lw) -> tuple:
     prm["Lw"] = np.ascontiguousarray(Lw)
     return (DPParams(**{k: prm[k] for k in DPParams._fields}),
             DPState(**{k: state[k] for k in DPState._fields}), dst, rec)  # fmt: skip
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def _dp_start(dpp, dps, DPR, m0, every, row0):
+    """The start of a call of a compiled loop with the DP loop (:func:`march_steps`,
+    :func:`slosh_cli.kernels.nonlinear_coupled.march_mixed`): a call resumed after the caller
+    made the allocation the loop paused for (``flag`` 2) finishes that control (its history row,
+    when step m0 is an output row); returns the packed arrays the step's helpers take, as the
+    loop's locals (has_obs, units, ref_model, yaw_first, dt, dpf, dut, dpk, obs, oidx, dsv, dus,
+    m). The helpers take a few arrays, not the ≈ 80 of the tuples: numba counts the references
+    of each array a call is given, in and out, ≈ 20 ns each, every step."""
+    if dpp.on and dps.flag[0] == 2:
+        row_ = m0 // every - row0 if m0 % every == 0 else -1
+        _dp_finish(dpp.dt, dpp.units, dpp.has_obs, dpp.dpf, dpp.dut, dps.dsv, dps.dus, DPR, row_)
+        dps.flag[0] = 0
+    return (dpp.has_obs, dpp.units, dpp.ref_model, dpp.yaw_first, dpp.dt, dpp.dpf, dpp.dut,
+            dpp.dpk, dpp.obs, dpp.oidx, dps.dsv, dps.dus, dpp.dut.shape[1])  # fmt: skip
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")

@@ -71,6 +71,7 @@ from slosh_cli.kernels.compiled import (
     _dp_command,
     _dp_finish,
     _dp_saturated,
+    _dp_start,
     _predict,
     _rowdot,
     _wave_loads,
@@ -401,18 +402,11 @@ def march_mixed(ship, x, u_n, g_n, g_m, lf, tw, tables, prm, wv, wk, tk, ts, out
     X, XD, XW, TT, IT, TL, BE, BD, ME, QT, TWV, stats = out
     if stats[3] != 0 or stats[4] != 0:  # left the numbers, or waits for an allocation
         return
-    # the DP loop's packed arrays as locals (its helpers take them one by one: their counts)
+    # the DP loop: its packed arrays as locals (its helpers take them one by one: their counts)
     dpon = dpp.on
     wdp, lnow, dpH = dps.load, dps.load_now, dpp.H
-    dp_obs, dp_units, dp_ref, dp_yaw, dp_dt = dpp.has_obs, dpp.units, dpp.ref_model, \
-        dpp.yaw_first, dpp.dt  # fmt: skip
-    dp_f, dp_ut, dp_k, dp_ob, dp_oi = dpp.dpf, dpp.dut, dpp.dpk, dpp.obs, dpp.oidx
-    dp_sv, dp_us = dps.dsv, dps.dus
-    dp_m = dp_ut.shape[1]
-    if dpon and dps.flag[0] == 2:  # resumed with the allocation the caller made: the control
-        row_ = m0 // every - row0 if m0 % every == 0 else -1
-        _dp_finish(dp_dt, dp_units, dp_obs, dp_f, dp_ut, dp_sv, dp_us, DPR, row_)
-        dps.flag[0] = 0
+    dp_obs, dp_units, dp_ref, dp_yaw, dp_dt, dp_f, dp_ut, dp_k, dp_ob, dp_oi, dp_sv, dp_us, \
+        dp_m = _dp_start(dpp, dps, DPR, m0, every, row0)  # fmt: skip
     pause = False
     P, Sa, Sx, Tb, lam, upright, lin = tk
     MI_l, L0_l, C_l, HN_l, Cv_l, Bv_l = lin

@@ -23,6 +23,7 @@ from slosh_cli.models.vessel import params_from_case
 from slosh_cli.runs.coupled import simulate_coupled
 from slosh_cli.tank.nonlinear import model as nm
 from slosh_cli.tank.nonlinear.basis import build_box, mode_set, with_dissipation
+from tests.kernels.test_compiled import BOX, FAR, UNITS
 from tests.tank.test_nonlinear_model import tk_omega2
 
 G = 9.81
@@ -475,21 +476,12 @@ def test_consistency_compiled_mix_against_numpy_in_waves_wind_and_current():
 
 
 # --------------------------------------------------------------------------- DP
-#: DP with the units of the vessel kernel's DP tests (tests/kernels/test_compiled.py), a set-point
-#: 30 m and 20° away (the allocation saturates: its linear program), and the simple form
-DP_UNITS = [
-    {"name": "bow1", "type": "tunnel", "position": [30.0, 0.0, 3.0], "max_thrust": 1.5e5},
-    {"name": "bow2", "type": "tunnel", "position": [26.0, 0.0, 3.0], "max_thrust": 1.5e5,
-     "pitch": "controllable"},
-    {"name": "az_port", "type": "azimuth", "position": [-37.8, -5.0, 4.0], "max_thrust": 3.0e5},
-    {"name": "az_stbd", "type": "azimuth", "position": [-37.8, 5.0, 4.0], "max_thrust": 3.0e5},
-]  # fmt: skip
-DP_FAR = {"setpoint": [30.0, -10.0, 20.0], "reference": {"enabled": False}}
+#: DP with the units, the far set-point (the allocation saturates: its linear program) and the
+#: simple form of the vessel kernel's DP tests
 DP_THRUSTERS = {
-    "units-saturated": {"units": DP_UNITS, "dp": DP_FAR},
-    "units-reference-model": {"units": DP_UNITS},
-    "box-unfiltered": {"max_force": [3.0e5, 1.2e5, 9.7e6],
-                       "dp": {**DP_FAR, "observer": {"enabled": False}}},
+    "units-saturated": {"units": UNITS, "dp": FAR},
+    "units-reference-model": {"units": UNITS},
+    "box-unfiltered": {"max_force": BOX, "dp": {**FAR, "observer": {"enabled": False}}},
 }  # fmt: skip
 DP_KEYS = ("eta", "nu", "nu_dot", "tau_tanks", "eta_wf", "tau_command", "tau_allocated",
            "tau_delivered", "eta_ref", "eta_hat", "nu_hat", "bias_hat", "thrust", "angle",
