@@ -513,7 +513,7 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
     compiled = (compiled is not False and len(tanks) == 1 and nc.nk.AVAILABLE
                 and (dpd is None or dpd["ctl"].compiled_inputs() is not None)
                 and (linear is None or (linear.all_modal and not keep_states)))  # fmt: skip
-    dpc = dst = None  # the compiled loop's DP arrays (kernels/compiled.py dp_arrays)
+    dst = None  # the DP state's arrays of the compiled loop (kernels/compiled.py dp_arrays)
     tabs = (np.ascontiguousarray(tau) if tau is not None else np.zeros((0, 6)),
             np.ascontiguousarray(tau_wf) if tau_wf is not None else np.zeros((0, 6)),
             np.ascontiguousarray(env) if env is not None else np.zeros((0, 4)))  # fmt: skip
@@ -530,8 +530,10 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
         nc.wave_turns(wk, wv, dt)
         if linear is not None:  # after the start: the states are the consistent ones
             lmodes, lstate, _, lpack = nc.linear_pack(linear, ncol, 0)
-        if dpd is not None:  # the thrust's maps are the ship's H (the closure adds M_a M⁻¹ w)
-            dpp, dpst, dst, REC = cm.dp_arrays(dpd["ctl"], n_out, dt, ls.H, np.zeros((6, 6)))
+        # the DP loop's arrays (off without DP): the thrust's map is the ship's H (the closure
+        # adds M_a M⁻¹ w itself)
+        dpp, dpst, dst, REC = cm.dp_arrays(dpd["ctl"] if dpd is not None else None, n_out, dt,
+                                           ls.H, np.zeros((6, 6)))  # fmt: skip
     t_set = time.perf_counter() - t_set
     # row 0: the start
     nu_dot0 = ls.A[6:12] @ x[:, 0] + ls.B[6:12] @ u[:, 0]
@@ -612,8 +614,7 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
             lin_c = None
             if linear is not None:
                 lin_c = (lmodes, lstate, nc.linear_rows(lmodes, i1 - i))
-            if dst is not None:
-                dpc = (dpp, dpst, REC[i:i1])
+            dpc = (dpp, dpst, REC[i:i1])
             try:
                 nc.march(ship, x, u, g_n, g_m, lf, tw, tabs, prm, wv, wk, tk, states[0], out,
                          m0, m1, i, linear=lin_c, dp=dpc)  # fmt: skip
