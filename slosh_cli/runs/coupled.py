@@ -434,15 +434,16 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
     """:func:`simulate_coupled` for a ship with nonlinear tanks, and linear ones if the case
     mixes them (their :class:`~slosh_cli.kernels.tank_set.TankSet` closure in the same step):
     the step of :mod:`slosh_cli.kernels.nonlinear_coupled` (compiled for one nonlinear tank,
-    alone or with modal linear tanks; the numpy reference for several nonlinear tanks, a
-    directly solved linear tank, ``keep_states`` with linear tanks or ``compiled=False``; the
-    attribute ``kernel_loop`` says which), the same vessel rows and tank rows (of a nonlinear
+    alone or with modal linear tanks, with DP or without; the numpy reference for several
+    nonlinear tanks, a directly solved linear tank, ``keep_states`` with linear tanks, a DP
+    set-point schedule or ``compiled=False``; the attribute ``kernel_loop`` says which), the
+    same vessel rows and tank rows (of a nonlinear
     tank the wall-probe pressure histories, the free-surface and wall-pressure fields; a
     linear tank's rows as its coupled linear run writes them), the validity verdict per
     nonlinear tank (``verdicts``) and a stop beyond the model's limits (``stopped``).
     ``keep_states``: the linear tanks' modal states (``tank_states``, as
     :func:`simulate_coupled`) and the nonlinear tanks' β, β̇ (``nonlinear_states``) of every
-    output row."""
+    output row. ``dp_histories`` False: no DP history (:func:`simulate_coupled`)."""
     cm = nc.cm
     setup = setup or build_coupled_nonlinear(case, base_dir)
     sim = case.simulation
