@@ -170,10 +170,11 @@ def test_lp_rows_and_cold_basis():
     assert np.allclose(np.hypot(poly[:, 0], poly[:, 1]), 1.0)
 
 
-def _paper_dp_step_case(duration=120.0):
+def _paper_dp_step_case(duration=120.0, dt=None):
     """cases/paper/supply80_dp.yaml without its tank (a closed full tank: the direct solver,
     not the compiled loop), the set-point stepped to [30 m, −10 m, 20°] without the reference
-    model: the units saturate in about half the steps, in and out."""
+    model: the units saturate in about half the steps, in and out; ``dt`` [s]: the step (None:
+    the case's 0.02 s)."""
     from slosh_cli.config import Case, validate
     from slosh_cli.config.loader import load_case
 
@@ -182,15 +183,19 @@ def _paper_dp_step_case(duration=120.0):
     d["simulation"]["duration"] = duration
     d["thrusters"]["dp"]["setpoint"] = [30.0, -10.0, 20.0]
     d["thrusters"]["dp"]["reference"] = {"enabled": False}
+    if dt is not None:
+        d["simulation"]["dt"] = dt
     return validate(Case, d)
 
 
 @pytest.mark.slow
 def test_consistency_compiled_dp_loop_with_its_lp_equals_the_numpy_loop(monkeypatch):
     """120 s of the paper's DP case (four units, observer, waves, wind and current; the set-point
-    stepped): the compiled loop with its own linear program against the numpy loop with HiGHS —
-    eta, nu and the DP histories to rtol 1e-10 — and the compiled loop never paused for HiGHS
-    (called only at set-up and by the first control, in Python)."""
+    stepped) at Δt = 0.05 s (2 400 steps: the units saturate in 57 % of them, in and out; the
+    case's 0.02 s is the same loop over 2.5 × the steps, 32 s of test against 19 s): the compiled
+    loop with its own linear program against the numpy loop with HiGHS — eta, nu and the DP
+    histories to rtol 1e-10 — and the compiled loop never paused for HiGHS (called only at set-up
+    and by the first control, in Python)."""
     from slosh_cli.runs.coupled import simulate_coupled
 
     calls = {"n": 0}
@@ -201,7 +206,7 @@ def test_consistency_compiled_dp_loop_with_its_lp_equals_the_numpy_loop(monkeypa
         return solve(self, *a, **k)
 
     monkeypatch.setattr(Allocator, "_solve_lp", counting)
-    case = _paper_dp_step_case()
+    case = _paper_dp_step_case(dt=0.05)
     fast = simulate_coupled(case, compiled=True)
     n_fast = calls["n"]
     ref = simulate_coupled(case, compiled=False)
