@@ -170,8 +170,8 @@ class DPControl:
         """The constants and states of this loop as the arrays of the compiled loop, by name
         (the keys of :data:`slosh_cli.kernels.compiled.DPParams` and
         :data:`~slosh_cli.kernels.compiled.DPState` and the arrays they pack:
-        :meth:`slosh_cli.kernels.step.Kernel._dp_inputs` adds the observer's values on its
-        pattern, the kernel's H and Lw, and packs them), after the first control; None when it
+        :func:`slosh_cli.kernels.compiled.dp_arrays` adds the observer's values on its pattern,
+        the loop's H and Lw, and packs them), after the first control; None when it
         does not apply (no DP system, or a set-point schedule: a Python function of time)."""
         dp = self.dp
         if dp is None or self.schedule is not None or not hasattr(self, "_next"):
