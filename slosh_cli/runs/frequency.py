@@ -35,6 +35,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 
 from slosh_cli.errors import SloshInputError
 from slosh_cli.fem.linalg import Factor
@@ -57,12 +58,18 @@ EXCITED_MASS = 0.05
 
 
 # --------------------------------------------------------------------------- tank coefficients
+#: the largest complex output block of one batch of frequencies [bytes] (:func:`coupled_raos`)
+BLOCK_BYTES = 32 * 2**20
+
+
 def _modal_response(st, omega):
-    """diag(1/(λ − ω² + 2iζω_kω)) (n_m,) of a modal component (its stepper ``st``: λ and 2ζω_k of
-    :class:`~slosh_cli.kernels.modal_newmark.ModalNewmark`); the zero mode answers 0."""
+    """diag(1/(λ − ω² + 2iζω_kω)) (…, n_m) of a modal component (its stepper ``st``: λ and 2ζω_k
+    of :class:`~slosh_cli.kernels.modal_newmark.ModalNewmark`) at the frequencies ``omega``
+    (scalar or (nω,)) [rad/s]; the zero mode answers 0."""
     zero = st.model.zero
     lam = st.lam
-    den = lam - omega**2 + 1j * st.two_zw * omega
+    w = np.asarray(omega, float)[..., None]
+    den = lam - w**2 + 1j * st.two_zw * w
     # exactly at an undamped mode the coupled response is finite but H is not: keep it finite
     tiny = 1e-12 * np.maximum(lam, 1e-300)
     den = np.where(np.abs(den) < tiny, tiny, den)
@@ -70,80 +77,102 @@ def _modal_response(st, omega):
 
 
 class TankResponse:
-    """Frequency-domain response of one tank (a started :class:`TankRun`): ``at(ω, X̂)`` the
-    complex component amplitudes for the ship motion amplitudes X̂ (6,), ``load(ω)`` the 6 × 6
-    H(ω) of the module docstring (body axes about CO), ``outputs(ω, X̂)`` the named outputs.
-    The sloshing damping is the run's (its modal steppers', ``tanks[i].damping``)."""
+    """Frequency-domain response of one tank (a started :class:`TankRun`), every method for a
+    batch of frequencies ``omega`` (nω,) [rad/s] at once: ``q_hat(ω)`` the tank-axes
+    accelerations per unit ship motion, ``component_amplitudes(ω, Q)`` the complex component
+    amplitudes, ``apply(name, amps)`` the named outputs of those, ``load(ω)`` the 6 × 6 H(ω) of
+    the module docstring (body axes about CO). The sloshing damping is the run's (its modal
+    steppers', ``tanks[i].damping``)."""
 
     def __init__(self, run, g: float):
         self.run = run
         self.S_a, self.S_x = motion_maps(run.model.position, g, 6)
         self.T_b = load_map(run.model.position)
 
-    def q_hat(self, omega: float) -> np.ndarray:
-        """q̂ per unit X̂ (6 × 6): −ω² S_a + S_x."""
-        return -(omega**2) * self.S_a + self.S_x
+    def q_hat(self, omega) -> np.ndarray:
+        """q̂ per unit X̂, −ω² S_a + S_x: (nω, 6, 6) for ``omega`` (nω,), (6, 6) for a scalar."""
+        w = np.asarray(omega, float)[..., None, None]
+        return -(w**2) * self.S_a + self.S_x
 
-    def component_amplitudes(self, omega: float, Qm: np.ndarray) -> list:
-        """Per component: (η̂ or p̂ (n × k), q̂_c (6 × k)) for tank-axes accelerations ``Qm``
-        (6 × k: k right-hand sides)."""
+    def component_amplitudes(self, omega, Qm: np.ndarray) -> list:
+        """Per component: (η̂ or p̂ (nω, n, k), q̂_c (nω, 6, k)) for tank-axes accelerations
+        ``Qm`` (nω, 6, k: k right-hand sides at each of the frequencies ``omega`` (nω,))."""
         r = self.run
+        w = np.atleast_1d(np.asarray(omega, float))
         out = []
         for c, st in zip(r.comps, r.steppers, strict=True):
             qc = c.S @ Qm
             if r.solver == "modal":
-                mm = st.model
-                eta = _modal_response(st, omega)[:, None] * (mm.gamma @ qc)
+                eta = _modal_response(st, w)[:, :, None] * (st.model.gamma @ qc)
                 out.append((eta, qc))
             else:
-                out.append((_direct_solve(c.fe, st, omega, c.fe.B @ qc), qc))
+                p = [_direct_solve(c.fe, st, wi, c.fe.B @ q) for wi, q in zip(w, qc, strict=True)]
+                out.append((np.array(p).reshape(w.size, c.fe.n, qc.shape[-1]), qc))
         return out
 
     def apply(self, name: str, amps: list) -> np.ndarray:
         """Σ_c of the output ``name`` ("load", "probe", "wprobe", "fs", "wall") of the component
-        amplitudes (n_out × k)."""
+        amplitudes (nω × n_out × k)."""
         r = self.run
         total = None
         for ci, (a, qc) in enumerate(amps):
             if r.solver == "modal":
                 P = r.projections[ci][name]
-                v = _real_times(P.eta, a) + (P.q @ qc if P.q is not None else 0.0)
+                v = _stacked_product(P.eta, a)
+                if P.q is not None:
+                    v = v + P.q @ qc
             else:
-                op = {"load": r.post.load_ops, "probe": r.post.probe_ops,
-                      "wprobe": r.post.wall_probe_ops, "fs": r.post.fs_ops,
-                      "wall": r.post.wall_ops}[name][ci]  # fmt: skip
-                v = op @ a
+                op = self._direct_ops(name)[ci]
+                v = _stacked_product(op, a)
             total = v if total is None else total + v
         return total
 
-    def load(self, omega: float) -> np.ndarray:
-        """H(ω) (6 × 6 complex): the tank's load on the ship [N, N m] per unit ship motion
-        amplitude [m, rad], body axes about CO."""
-        Qm = self.q_hat(omega)
-        return self.T_b @ self.apply("load", self.component_amplitudes(omega, Qm))
+    def _direct_ops(self, name: str) -> list:
+        post = self.run.post
+        return {"load": post.load_ops, "probe": post.probe_ops, "wprobe": post.wall_probe_ops,
+                "fs": post.fs_ops, "wall": post.wall_ops}[name]  # fmt: skip
+
+    def n_rows(self) -> int:
+        """The largest number of rows of an output (the free surface's or the walls' nodes):
+        what one frequency's outputs take per right-hand side."""
+        r = self.run
+        if r.solver == "modal":
+            return max([P.eta.shape[0] for ops in r.projections for P in ops.values()] + [6])
+        return max([op.shape[0] for name in ("load", "probe", "wprobe", "fs", "wall")
+                    for op in self._direct_ops(name)] + [6])  # fmt: skip
+
+    def load(self, omega) -> np.ndarray:
+        """H(ω) (nω × 6 × 6 complex for ``omega`` (nω,), 6 × 6 for a scalar): the tank's load on
+        the ship [N, N m] per unit ship motion amplitude [m, rad], body axes about CO."""
+        w = np.atleast_1d(np.asarray(omega, float))
+        H = self.T_b @ self.apply("load", self.component_amplitudes(w, self.q_hat(w)))
+        return H if np.ndim(omega) else H[0]
 
 
-def _real_times(M: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """M @ a of a real matrix M (n × m) and a complex a (m × k) as one real product with
-    [Re a, Im a] (m × 2k): numpy's own product would first copy M to complex, at every frequency
-    (the free-surface projection of the baseline tank is 1 785 × 473: 15 ms → 7 ms a call)."""
-    if not np.iscomplexobj(a):
-        return M @ a
-    k = a.shape[-1]
-    v = M @ np.concatenate([a.real, a.imag], axis=-1)
-    return v[..., :k] + 1j * v[..., k:]
+def _stacked_product(M, a: np.ndarray) -> np.ndarray:
+    """M @ a[i] for every frequency i of ``a`` (nω × m × k) as one product of M (n × m, dense or
+    sparse) with the columns of every frequency side by side (m × nω k); a complex ``a`` times
+    a real dense M as one real product with [Re a, Im a] (m × 2 nω k): numpy's own product would
+    first copy M to complex (the free-surface projection of the baseline tank is 1 785 × 473).
+    Returns nω × n × k."""
+    nw, m, k = a.shape
+    A = a.transpose(1, 0, 2).reshape(m, nw * k)
+    if np.iscomplexobj(A) and not sp.issparse(M) and not np.iscomplexobj(M):
+        V = M @ np.concatenate([A.real, A.imag], axis=1)
+        V = V[:, : nw * k] + 1j * V[:, nw * k :]
+    else:
+        V = np.asarray(M @ A)
+    return V.reshape(V.shape[0], nw, k).transpose(1, 0, 2)
 
 
 def _direct_solve(fe, stepper, omega, F):
     """p̂ = (K − ω² M)⁻¹ F (a full incompressible tank: the static solve)."""
-    import scipy.sparse as sp
-
     if stepper.static:
         return stepper.solver.solve(F)
     A = (sp.csr_matrix(fe.K) - omega**2 * sp.csr_matrix(fe.M)).tocsc()
-    return Factor(A).solve(np.asarray(F, complex).real) + 1j * Factor(A).solve(
-        np.asarray(F, complex).imag
-    )
+    factor = Factor(A)
+    F = np.asarray(F, complex)
+    return factor.solve(F.real) + 1j * factor.solve(F.imag)
 
 
 def tank_coefficients(responses, omega) -> dict:
@@ -152,9 +181,11 @@ def tank_coefficients(responses, omega) -> dict:
     −H = −ω² A_T + iω B_T + C_T: ``A_T`` (nω, 6, 6) [kg, kg m, kg m²], ``B_T`` [kg/s …],
     ``C_T`` (6, 6) [N/m, N, N m/rad] (static)."""
     w = np.atleast_1d(np.asarray(omega, float))
-    zero = np.zeros((6, 6), complex)  # a ship without tanks: no tank coefficients
-    H = np.array([sum((t.load(wi) for t in responses), zero) for wi in w]).reshape(w.size, 6, 6)
-    H0 = sum(t.load(0.0) for t in responses) if responses else np.zeros((6, 6), complex)
+    H = np.zeros((w.size, 6, 6), complex)  # a ship without tanks: no tank coefficients
+    H0 = np.zeros((6, 6), complex)
+    for t in responses:
+        H = H + t.load(w)
+        H0 = H0 + t.load(0.0)
     C_T = -np.real(H0)
     A_T = np.real(H - H0) / np.where(w > 0, w, np.inf)[:, None, None] ** 2
     B_T = -np.imag(H) / np.where(w > 0, w, np.inf)[:, None, None]
@@ -162,25 +193,35 @@ def tank_coefficients(responses, omega) -> dict:
 
 
 # --------------------------------------------------------------------------- RAOs
-def ship_impedance(p, omega: float) -> np.ndarray:
-    """−ω²(M_RB + A(ω)) + iω(B(ω) + B_v + D_L) + G (6 × 6 complex) of vessel parameters ``p``
-    (database A, B interpolated at ω; constant A_c, B_c without a database)."""
+def ship_impedance(p, omega) -> np.ndarray:
+    """−ω²(M_RB + A(ω)) + iω(B(ω) + B_v + D_L) + G (nω × 6 × 6 complex) of vessel parameters
+    ``p`` at the frequencies ``omega`` (nω,) [rad/s] (database A, B interpolated at ω; constant
+    A_c, B_c without a database)."""
 
+    w = np.atleast_1d(np.asarray(omega, float))
     if p.db is not None:
-        a = interp_matrix(p.db.omega, p.db.added_mass, omega)
-        b = interp_matrix(p.db.omega, p.db.radiation_damping, omega)
+        a = interp_matrix(p.db.omega, p.db.added_mass, w)
+        b = interp_matrix(p.db.omega, p.db.radiation_damping, w)
     else:
         a, b = p.A_c, p.B_c
-    return -(omega**2) * (p.M_RB + a) + 1j * omega * (b + p.B_v + p.D_L) + p.G
+    w = w[:, None, None]
+    return -(w**2) * (p.M_RB + a) + 1j * w * (b + p.B_v + p.D_L) + p.G
 
 
 def _solve_free(Z, F, free):
-    """X of Z X = F on the free DOFs, 0 on the others: Z (6 × 6), F (6,) or (nβ, 6) — every
-    heading's right-hand side in one solve."""
+    """X of Z X = F on the free DOFs, 0 on the others, at every frequency: Z (nω, 6, 6), F
+    (nω, nβ, 6) — every heading's right-hand side in one solve."""
     X = np.zeros(F.shape, complex)
     f = np.asarray(free, bool)
-    X[..., f] = np.linalg.solve(Z[np.ix_(f, f)], F[..., f].T).T
+    Zf = Z[:, f][:, :, f]
+    X[..., f] = np.linalg.solve(Zf, F[..., f].transpose(0, 2, 1)).transpose(0, 2, 1)
     return X
+
+
+def _frequency_blocks(n: int, size: int):
+    """Slices of at most ``size`` of range(n)."""
+    size = max(1, int(size))
+    return [slice(i, min(i + size, n)) for i in range(0, n, size)]
 
 
 @dataclass
@@ -214,13 +255,16 @@ def _dry(setup):
     return mass_bookkeeping(setup.case, setup.p_loaded, setup.runs, setup.tanks.g)[0]
 
 
-def coupled_raos(setup, omega, headings, natural: bool = True) -> RAOResult:
+def coupled_raos(setup, omega, headings, natural: bool = True, block: int = 0) -> RAOResult:
     """Coupled and frozen-liquid RAOs of a coupled case's models (:func:`build_coupled`) at the
     frequencies ``omega`` [rad/s] and relative wave headings ``headings`` [rad], with the tanks'
     responses per unit wave amplitude: probe elevation [m/m], wall-probe pressure [Pa/m], base
     shear [N/m], overturning moment [N m/m] and the load on the vessel [N/m, N m/m]. Above the
     database's highest frequency the ship's A, B and wave excitation are held at their values
-    there (:func:`omega_range` warns); ``natural``: also the coupled natural frequencies."""
+    there (:func:`omega_range` warns); ``natural``: also the coupled natural frequencies.
+    The frequencies go in batches (every product and solve of a batch at once), of ``block``
+    frequencies or, by default, as many as keep a batch's largest output under
+    :data:`BLOCK_BYTES`."""
 
     p_dry = _dry(setup)
     g = setup.tanks.g
@@ -234,36 +278,45 @@ def coupled_raos(setup, omega, headings, natural: bool = True) -> RAOResult:
     tank_out = {r.model.name: {} for r in setup.runs}
     free = p_dry.free
     db = p_dry.db
-    for i, wi in enumerate(w):
+    # frequencies in batches: the largest output of a batch (the free surface's or the walls'
+    # nodes × its frequencies × the headings, with its real and imaginary parts and one copy)
+    rows = max([t.n_rows() for t in resp] + [6])
+    for sl in _frequency_blocks(nw, block or BLOCK_BYTES // (64 * rows * nb)):
+        wb = w[sl]
+        m = wb.size
         if db is not None:
             # held at the database's last frequency above it (A, B: interp_matrix clamps)
-            F = excitation_transfer(db, np.full(nb, min(wi, float(db.omega[-1]))), beta)
+            wf = np.repeat(np.minimum(wb, float(db.omega[-1])), nb)
+            F = excitation_transfer(db, wf, np.tile(beta, m)).reshape(m, nb, 6)
         else:
-            F = np.zeros((nb, 6), complex)
-        Zc = ship_impedance(p_dry, wi) - sum(t.load(wi) for t in resp)
-        Zf = ship_impedance(p_frozen, wi)
-        Xc[i] = _solve_free(Zc, F, free)
-        Xf[i] = _solve_free(Zf, F, free)
+            F = np.zeros((m, nb, 6), complex)
+        Zc = ship_impedance(p_dry, wb)
         for t in resp:
-            Qm = t.q_hat(wi) @ Xc[i].T  # 6 × nβ
-            amps = t.component_amplitudes(wi, Qm)
-            loads = t.apply("load", amps)  # tank axes, 6 × nβ
-            rows = {
-                "base_shear": loads[:2],
-                "overturning_moment": loads[3:5],
+            Zc = Zc - t.load(wb)
+        Xc[sl] = _solve_free(Zc, F, free)
+        Xf[sl] = _solve_free(ship_impedance(p_frozen, wb), F, free)
+        for t in resp:
+            Qm = t.q_hat(wb) @ Xc[sl].transpose(0, 2, 1)  # m × 6 × nβ
+            amps = t.component_amplitudes(wb, Qm)
+            loads = t.apply("load", amps)  # tank axes, m × 6 × nβ
+            out = {
+                "base_shear": loads[:, :2],
+                "overturning_moment": loads[:, 3:5],
                 "load_on_vessel": t.T_b @ loads,
             }
             if len(t.run.post.probe_xy):
-                rows["probe_elevation"] = t.apply("probe", amps)
+                out["probe_elevation"] = t.apply("probe", amps)
             if len(t.run.post.wall_probe_xyz):
-                rows["wall_probe_pressure"] = t.apply("wprobe", amps)
-            rows["wall_pressure_max"] = np.abs(t.apply("wall", amps)).max(axis=0)[None, :]
+                out["wall_probe_pressure"] = t.apply("wprobe", amps)
+            out["wall_pressure_max"] = np.abs(t.apply("wall", amps)).max(axis=1)[:, None, :]
             fs = t.apply("fs", amps)
-            if np.size(fs):  # a closed full tank has no free surface
-                rows["free_surface_max"] = np.abs(fs).max(axis=0)[None, :]
+            if fs.shape[1]:  # a closed full tank has no free surface
+                out["free_surface_max"] = np.abs(fs).max(axis=1)[:, None, :]
             dest = tank_out[t.run.model.name]
-            for k, v in rows.items():
-                dest.setdefault(k, np.zeros((nw, nb, v.shape[0]), complex))[i] = v.T
+            for k, v in out.items():
+                dest.setdefault(k, np.zeros((nw, nb, v.shape[1]), complex))[sl] = v.transpose(
+                    0, 2, 1
+                )
     coeff = tank_coefficients(resp, w)
     res = RAOResult(w, beta, Xc, Xf, tank_out, coeff)
     if natural:

@@ -99,21 +99,26 @@ class VesselParams:
 
 # --------------------------------------------------------------------------- construction
 def interp_matrix(omega, table, w) -> np.ndarray:
-    """Linear interpolation of a (nω, …) table at ``w`` (scalar) [rad/s] over the increasing
-    frequencies ``omega`` (nω,), clamped to the first and last entries: every entry at once,
-    by numpy's own formula for ``np.interp`` (the bracket j with ω_j ≤ w < ω_{j+1}, then
-    (t_{j+1} − t_j)/(ω_{j+1} − ω_j) (w − ω_j) + t_j), which it takes one entry at a time."""
+    """Linear interpolation of a (nω, …) table at ``w`` [rad/s] (a scalar: one entry of the
+    table's shape; an array (n,): n of them) over the increasing frequencies ``omega`` (nω,),
+    clamped to the first and last entries: every entry at once, by numpy's own formula for
+    ``np.interp`` (the bracket j with ω_j ≤ w < ω_{j+1}, then (t_{j+1} − t_j)/(ω_{j+1} − ω_j)
+    (w − ω_j) + t_j), which it takes one entry at a time."""
     t = np.asarray(table, float)
     xp = np.asarray(omega, float)
-    if np.isnan(w):
-        return np.full(t.shape[1:], np.nan)
-    if not w > xp[0]:
-        return t[0].copy()
-    if not w < xp[-1]:
-        return t[-1].copy()
-    j = int(np.searchsorted(xp, w, side="right")) - 1
-    slope = (t[j + 1] - t[j]) / (xp[j + 1] - xp[j])
-    return slope * (w - xp[j]) + t[j]
+    wa = np.asarray(w, float)
+    if wa.ndim == 0:
+        return interp_matrix(xp, t, wa[None])[0]
+    if xp.size == 1:
+        return np.repeat(t[:1], wa.size, axis=0)
+    j = np.clip(np.searchsorted(xp, wa, side="right") - 1, 0, xp.size - 2)
+    tail = (slice(None),) + (None,) * (t.ndim - 1)
+    slope = (t[j + 1] - t[j]) / (xp[j + 1] - xp[j])[tail]
+    out = slope * (wa - xp[j])[tail] + t[j]
+    out[~(wa > xp[0])] = t[0]
+    out[~(wa < xp[-1])] = t[-1]
+    out[np.isnan(wa)] = np.nan
+    return out
 
 
 def natural_frequency(db, dof: int, M_RB=None, C=None, tol: float = 1e-10) -> float:
@@ -412,17 +417,17 @@ def frequency_response(p: VesselParams, omega, F, A=None, B=None) -> np.ndarray:
     database interpolated at ω (constant params without a database: ``p.A_c``, ``p.B_c``)."""
     w = np.atleast_1d(np.asarray(omega, float))
     f = p.free
-    out = np.zeros((w.size, 6), complex)
-    for n, wn in enumerate(w):
-        if A is not None:
-            a, b = A[n], B[n]
-        elif p.db is not None:
-            a = interp_matrix(p.db.omega, p.db.added_mass, wn)
-            b = interp_matrix(p.db.omega, p.db.radiation_damping, wn)
+    if A is None:
+        if p.db is not None:
+            A = interp_matrix(p.db.omega, p.db.added_mass, w)
+            B = interp_matrix(p.db.omega, p.db.radiation_damping, w)
         else:
-            a, b = p.A_c, p.B_c
-        H = -(wn**2) * (p.M_RB + a) + 1j * wn * (b + p.B_v + p.D_L) + p.G
-        out[n, f] = np.linalg.solve(H[np.ix_(f, f)], np.asarray(F[n])[f])
+            A, B = p.A_c, p.B_c
+    w3 = w[:, None, None]
+    H = -(w3**2) * (p.M_RB + A) + 1j * w3 * (B + p.B_v + p.D_L) + p.G
+    out = np.zeros((w.size, 6), complex)
+    rhs = np.asarray(F)[:, f][..., None]
+    out[:, f] = np.linalg.solve(H[:, f][:, :, f], rhs)[..., 0]
     return out
 
 

@@ -19,6 +19,7 @@ from slosh_cli.models.coupled import build_coupled
 from slosh_cli.runs.coupled import simulate_coupled
 from slosh_cli.runs.frequency import (
     TankResponse,
+    coupled_raos,
     natural_frequencies,
     rao_case,
     sloshing_masses,
@@ -294,6 +295,51 @@ def test_a_closed_full_tank_has_rao_without_a_free_surface():
 
 
 TWO_TANKS = Path(__file__).resolve().parents[2] / "cases" / "supply80_two_tanks.yaml"
+
+
+def test_consistency_the_frequency_batches_change_no_result():
+    """`slosh rao` takes its frequencies in batches (every product and solve of a batch at once).
+    Three headings, a modal tank (probes, wall probes), a closed full tank (the static solve)
+    and a compressible one (a sparse solve per frequency): batches of 1, 4 and the default give
+    the same RAOs, tank outputs and coefficients to round-off, also across a batch boundary."""
+    case = validate(Case, {
+        "name": "batches", "simulation": {"duration": 10.0, "dt": 0.05},
+        "vessel": {"database": "supply80"},
+        "tanks": [
+            {"name": "slack", "geometry": {"type": "rectangular", "length": 8.0, "width": 6.0,
+                                           "height": 4.0},
+             "fill": 0.4, "position": [-14.0, 0.0, 2.0], "mesh": {"size": 1.0},
+             "probes": [[0.0, 2.5]], "wall_probes": [[0.0, 3.0, 0.5]]},
+            {"name": "full", "geometry": {"type": "cylinder", "radius": 2.0, "height": 2.0},
+             "fill": 1.0, "position": [0.0, 0.0, 2.0], "mesh": {"size": 0.8}},
+            {"name": "acoustic", "geometry": {"type": "rectangular", "length": 4.0,
+                                              "width": 4.0, "height": 3.0},
+             "fill": 0.5, "position": [12.0, 0.0, 2.0], "liquid": {"sound_speed": 200.0},
+             "mesh": {"size": 1.0}},
+        ],
+    })  # fmt: skip
+    setup = build_coupled(case)
+    w = np.linspace(0.3, 2.4, 9)  # past the database's 2 rad/s: the held coefficients
+    hs = np.radians([30.0, 90.0, 150.0])
+    ref = coupled_raos(setup, w, hs, natural=False)
+    assert set(ref.tanks["slack"]) >= {"probe_elevation", "wall_probe_pressure",
+                                       "free_surface_max"}  # fmt: skip
+    assert "free_surface_max" not in ref.tanks["full"]
+    for block in (1, 4):
+        res = coupled_raos(setup, w, hs, natural=False, block=block)
+        for a, b in ((res.coupled, ref.coupled), (res.frozen, ref.frozen),
+                     (res.coefficients["H"], ref.coefficients["H"])):  # fmt: skip
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12 * np.abs(b).max())
+        for name, outs in ref.tanks.items():
+            assert set(res.tanks[name]) == set(outs)
+            for k, v in outs.items():
+                np.testing.assert_allclose(
+                    res.tanks[name][k],
+                    v,
+                    rtol=1e-12,
+                    atol=1e-12 * np.abs(v).max(),
+                    err_msg=f"{name}/{k}",
+                )
 
 
 def _flat(st, prefix=""):

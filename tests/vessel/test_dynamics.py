@@ -358,11 +358,18 @@ def test_coriolis_centripetal_terms_do_no_work_and_are_fossens_for_a_diagonal_in
 
 def test_consistency_interp_matrix_is_np_interp_entry_by_entry():
     """The whole-table interpolation of A(ω), B(ω) is numpy's np.interp of each entry, bit for
-    bit: inside, at every tabulated frequency, below and above the table (clamped), NaN."""
+    bit: inside, at every tabulated frequency, below and above the table (clamped), NaN — one
+    frequency at a time and all of them in one call (the frequency-domain batches)."""
     rng = np.random.default_rng(1)
     omega = np.sort(rng.uniform(0.1, 3.0, 40))
     table = rng.standard_normal((40, 6, 6)) * 1e7
     flat = table.reshape(40, -1)
-    for w in [*rng.uniform(0.0, 3.5, 300), *omega, omega[0] - 1.0, omega[-1] + 1.0, np.nan]:
+    ws = [*rng.uniform(0.0, 3.5, 300), *omega, omega[0] - 1.0, omega[-1] + 1.0, np.nan]
+    wants = []
+    for w in ws:
         want = np.array([np.interp(w, omega, flat[:, k]) for k in range(36)]).reshape(6, 6)
         np.testing.assert_array_equal(interp_matrix(omega, table, w), want, err_msg=str(w))
+        wants.append(want)
+    np.testing.assert_array_equal(interp_matrix(omega, table, np.array(ws)), np.array(wants))
+    one = interp_matrix(omega[:1], table[:1], np.array([0.0, 5.0]))
+    np.testing.assert_array_equal(one, np.repeat(table[:1], 2, axis=0))
