@@ -18,18 +18,19 @@ kinematic and dynamic conditions (Zakharov's form)
     ζ_t = W (1 + ζ_x²) − ψ_x ζ_x,   ψ_t = −(g + a_z) ζ − a_x x − ½ ψ_x² + ½ W² (1 + ζ_x²),
 
 W = φ_z = φ_σ/D at the surface. Second-order central differences on a uniform grid (one-sided
-second order for W), one sparse LU solve per stage, classical RK4 in time; an optional
+second order for W), one banded LU solve per stage, classical RK4 in time; an optional
 Longuet-Higgins & Cokelet (1976) 5-point smoothing of ζ and ψ every ``smooth_every`` steps for
 steep waves. Arrays in, arrays out; no model objects.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg as sl
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 
 @dataclass(frozen=True)
@@ -74,73 +75,85 @@ def _dx2(f: np.ndarray, dx: float) -> np.ndarray:
     return g
 
 
-def laplace_matrix(grid: Grid, zeta: np.ndarray):
-    """(A, b_of_psi): the sparse system A φ = b of the transformed Laplace equation for the
-    unknowns φ_{i,j}, j = 0 … nz − 2 (the surface level is Dirichlet), and the map
-    ψ ↦ b (a sparse matrix: b = −A_top ψ)."""
-    nx, nz = grid.nx, grid.nz
-    dx, ds = grid.dx, grid.dsig
-    D = grid.depth + zeta
-    Dx, Dxx = _dx1(zeta, dx), _dx2(zeta, dx)
-    sig = np.arange(nz) * ds
-    S = sig[None, :]
-    sx = -S * (Dx / D)[:, None]  # (nx, nz)
-    sxx = -S * ((Dxx / D) - 2 * (Dx / D) ** 2)[:, None]
-    cxx = np.ones((nx, nz)) / dx**2
-    css = (sx**2 + (1 / D**2)[:, None]) / ds**2
-    cs = sxx / (2 * ds)
-    cxs = 2 * sx / (4 * dx * ds)
-    nu = nz - 1  # unknown levels
+#: the nine-point stencil of the transformed Laplacian: (di, dj) of each coefficient
+_STENCIL = ((0, 0), (1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, -1), (1, -1), (-1, 1))
 
-    def idx(i, j):
-        return i * nu + j
 
-    rows, cols, vals = [], [], []
-    trow, tcol, tval = [], [], []
+@functools.lru_cache(maxsize=16)
+def _pattern(nx: int, nz: int):
+    """Where each stencil coefficient of every unknown goes, for an nx × nz grid (the unknowns
+    φ_{i,j}, j = 0 … nz − 2, numbered i (nz − 1) + j): (row, col) of the entries of A (the walls
+    and the bottom reflected evenly; the reflected duplicates are summed), and (row, surface
+    node) of the entries that fall on the Dirichlet level j = nz − 1 (the map ψ ↦ b). Each is
+    a pair of index arrays over the coefficients in :data:`_STENCIL` order, unknown by unknown,
+    with the masks that select them."""
+    nu = nz - 1
     I, J = np.meshgrid(np.arange(nx), np.arange(nu), indexing="ij")
     I, J = I.ravel(), J.ravel()
-
-    def add(di, dj, c):
+    r = I * nu + J
+    rows, cols, top = [], [], []
+    for di, dj in _STENCIL:
         ii, jj = I + di, J + dj
         ii = np.where(ii < 0, -ii, ii)  # wall reflection
         ii = np.where(ii > nx - 1, 2 * (nx - 1) - ii, ii)
         jj = np.where(jj < 0, -jj, jj)  # bottom reflection
-        r = idx(I, J)
-        top = jj == nz - 1
-        rows.append(r[~top])
-        cols.append(idx(ii[~top], jj[~top]))
-        vals.append(c[~top])
-        trow.append(r[top])
-        tcol.append(ii[top])
-        tval.append(c[top])
+        top.append(jj == nz - 1)
+        rows.append(r)
+        cols.append(np.where(top[-1], ii, ii * nu + jj))
+    top = np.concatenate(top)
+    rows, cols = np.concatenate(rows), np.concatenate(cols)
+    return (rows[~top], cols[~top]), (rows[top], cols[top]), top
 
-    cxx_, css_, cs_, cxs_ = (a[I, J] for a in (cxx, css, cs, cxs))
-    add(0, 0, -2 * cxx_ - 2 * css_)
-    add(1, 0, cxx_)
-    add(-1, 0, cxx_)
-    add(0, 1, css_ + cs_)
-    add(0, -1, css_ - cs_)
+
+def _coefficients(grid: Grid, zeta: np.ndarray) -> np.ndarray:
+    """The stencil coefficients of every unknown (9 nx (nz − 1),; :data:`_STENCIL` order, unknown
+    by unknown, as :func:`_pattern`) of the transformed Laplace equation for the surface ζ."""
+    nz = grid.nz
+    dx, ds = grid.dx, grid.dsig
+    D = grid.depth + zeta
+    Dx, Dxx = _dx1(zeta, dx), _dx2(zeta, dx)
+    S = (np.arange(nz - 1) * ds)[None, :]  # the unknown levels
+    sx = -S * (Dx / D)[:, None]  # (nx, nz − 1)
+    sxx = -S * ((Dxx / D) - 2 * (Dx / D) ** 2)[:, None]
+    cxx = np.full(sx.shape, 1.0 / dx**2)
+    css = (sx**2 + (1 / D**2)[:, None]) / ds**2
+    cs = sxx / (2 * ds)
+    cxs = 2 * sx / (4 * dx * ds)
     # mixed term: zero at the walls (σ_x = 0 there) and at the bottom (σ = 0)
-    add(1, 1, cxs_)
-    add(-1, -1, cxs_)
-    add(1, -1, -cxs_)
-    add(-1, 1, -cxs_)
-    n = nx * nu
-    A = sp.csc_matrix(
-        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
-    )
-    Top = sp.csr_matrix(
-        (np.concatenate(tval), (np.concatenate(trow), np.concatenate(tcol))), shape=(n, nx)
-    )
+    c = (-2 * cxx - 2 * css, cxx, cxx, css + cs, css - cs, cxs, cxs, -cxs, -cxs)
+    return np.concatenate([a.ravel() for a in c])
+
+
+def laplace_matrix(grid: Grid, zeta: np.ndarray):
+    """(A, Top): the sparse system A φ = b of the transformed Laplace equation for the
+    unknowns φ_{i,j}, j = 0 … nz − 2 (the surface level is Dirichlet), and the map
+    ψ ↦ b (a sparse matrix: b = −Top ψ)."""
+    (r, c), (tr, tc), top = _pattern(grid.nx, grid.nz)
+    v = _coefficients(grid, zeta)
+    n = grid.nx * (grid.nz - 1)
+    A = sp.csc_matrix((v[~top], (r, c)), shape=(n, n))
+    Top = sp.csr_matrix((v[top], (tr, tc)), shape=(n, grid.nx))
     return A, Top
+
+
+def _potential(grid: Grid, zeta: np.ndarray, psi: np.ndarray) -> np.ndarray:
+    """φ at the unknowns (nx (nz − 1),) for the surface ζ and the surface potential ψ: A φ =
+    −Top ψ of :func:`laplace_matrix`, solved as the banded system it is (with the unknowns
+    numbered i (nz − 1) + j no entry lies farther than nz from the diagonal): LAPACK's banded
+    LU (``gbsv``) instead of a general sparse LU, the same equations."""
+    (r, c), (tr, tc), top = _pattern(grid.nx, grid.nz)
+    v = _coefficients(grid, zeta)
+    n = grid.nx * (grid.nz - 1)
+    w = grid.nz  # half-bandwidth: |row − col| ≤ nz − 1 + 1
+    ab = np.bincount((w + r - c) * n + c, weights=v[~top], minlength=(2 * w + 1) * n)
+    b = -np.bincount(tr, weights=v[top] * psi[tc], minlength=n)
+    return sl.solve_banded((w, w), ab.reshape(2 * w + 1, n), b, check_finite=False)
 
 
 def surface_velocity(grid: Grid, zeta: np.ndarray, psi: np.ndarray) -> np.ndarray:
     """W = φ_z at the surface [m/s] (nx): the Laplace solve, then φ_σ/D one-sided."""
-    A, Top = laplace_matrix(grid, zeta)
-    phi = spla.splu(A).solve(-(Top @ psi))
     nu = grid.nz - 1
-    P = phi.reshape(grid.nx, nu)
+    P = _potential(grid, zeta, psi).reshape(grid.nx, nu)
     ds = grid.dsig
     phis = (3 * psi - 4 * P[:, nu - 1] + P[:, nu - 2]) / (2 * ds)
     return phis / (grid.depth + zeta)

@@ -4,8 +4,8 @@
 Validation: the linear natural frequency ω² = g k tanh kh with second-order grid convergence;
 the amplitude dependence of the free standing wave's frequency against Tadjbakhsh & Keller
 (1960) on both sides of the critical depth kh = 1.058. Consistency (solver against solver): the
-fast multimodal model against this reference in resonant forced sway. Run time: quick ≈ 15 s,
-slow ≈ 3 min.
+fast multimodal model against this reference in resonant forced sway. Run time: quick ≈ 1 s,
+slow ≈ 12 s.
 """
 
 from __future__ import annotations
@@ -66,7 +66,7 @@ def test_reference_standing_wave_frequency_against_tadjbakhsh_keller(kh):
     """The ε² coefficient of ω(ε)/ω(0) − 1 (ε = 0.04, 0.08 with an ε⁴ term; ω(0) the solver's own
     small-amplitude frequency) within 5 % of Tadjbakhsh & Keller's ω₂ (measured −4.3 % at
     kh = 1.3; ten periods, the free second harmonic of the start not averaged out), two depths
-    above and one below the critical depth (≈ 15 s each)."""
+    above and one below the critical depth (≈ 2.5 s each)."""
     grid = fp.Grid(L, kh / K, 33, 13)
     w0 = free_run(grid, 0.001, periods=3)
     eps = np.array([0.04, 0.08])
@@ -82,7 +82,7 @@ def test_consistency_fast_model_against_the_reference_in_resonant_sway():
     """Sway at the first natural frequency from rest, h/L = 0.5, amplitude 3 mm (the wall
     elevation grows to 0.10 m, ζ/h = 0.2, over 8 periods): the fast model (12 modes) against the
     reference Richardson-extrapolated from the 33 × 13 and 49 × 17 grids, wall elevation within
-    3 % of its peak (measured 2.1 %; the grids alone differ by 2.9 %) (≈ 60 s)."""
+    3 % of its peak (measured 2.1 %; the grids alone differ by 2.9 %) (≈ 4 s)."""
     h = 0.5
     w1 = np.sqrt(9.81 * K * np.tanh(K * h))
     T = 2 * np.pi / w1
