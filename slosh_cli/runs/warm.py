@@ -110,10 +110,14 @@ def _ship_dp() -> dict:
 
 
 def _coupled_nonlinear() -> dict:
-    """supply80 with a slack nonlinear tank (transverse modes)."""
+    """supply80 with a slack nonlinear tank (transverse modes), without the uncoupled reference
+    run: that is the vessel step loop, which the linear group compiles (one signature); run
+    here it would make this group compile the same ≈ 55 s again whenever it got there before
+    the linear group had written it to the cache."""
     return {
         "name": "warm-coupled-nonlinear",
         "simulation": _steps(10, 0.025),
+        "outputs": {"uncoupled_reference": False},
         "vessel": {**_SHIP, "wave_loads": "initial_heading"},
         "environment": {
             "waves": {
