@@ -133,13 +133,15 @@ class TankResponse:
                 "fs": post.fs_ops, "wall": post.wall_ops}[name]  # fmt: skip
 
     def n_rows(self) -> int:
-        """The largest number of rows of an output (the free surface's or the walls' nodes):
-        what one frequency's outputs take per right-hand side."""
+        """The largest number of rows of an output (the free surface's or the walls' nodes) or,
+        of a direct tank, of its pressure solution (its DOFs): what one frequency takes per
+        right-hand side."""
         r = self.run
         if r.solver == "modal":
             return max([P.eta.shape[0] for ops in r.projections for P in ops.values()] + [6])
-        return max([op.shape[0] for name in ("load", "probe", "wprobe", "fs", "wall")
-                    for op in self._direct_ops(name)] + [6])  # fmt: skip
+        names = ("load", "probe", "wprobe", "fs", "wall")
+        rows = [op.shape[0] for name in names for op in self._direct_ops(name)]
+        return max(rows + [c.fe.n for c in r.comps] + [6])
 
     def load(self, omega) -> np.ndarray:
         """H(ω) (nω × 6 × 6 complex for ``omega`` (nω,), 6 × 6 for a scalar): the tank's load on
