@@ -7,4 +7,9 @@ integrators), :mod:`.closed_loop` (DP), :mod:`.alloc_lp` (the saturated allocati
 program, compiled, for the compiled DP loop), :mod:`.vessel` (the WF response and the LF/WF split),
 :mod:`.protocols` (the kernel's collaborators), :mod:`.nonlinear_tank` (the nonlinear multimodal
 tank model's time integration), :mod:`.nonlinear_coupled` (the coupled ship + nonlinear tank
-step), :mod:`.fnpf2d` (the fully nonlinear 2D reference solver)."""
+step), :mod:`.fnpf2d` (the fully nonlinear 2D reference solver); :mod:`.jit_cache` names numba's
+cache folder by the kernels' sources, here, before any kernel is defined."""
+
+from slosh_cli.kernels import jit_cache as _jit_cache
+
+_jit_cache.configure()

@@ -35,10 +35,10 @@ basis of the last solve is the warm start of the next (the command moves little 
 The vertex is finally refined by one step of iterative refinement on A_W x = b_W (from a fresh
 factorisation if the basis was exchanged).
 
-Numba's disk cache does not follow calls across files: after a change here, the cached
-``march_steps`` of :mod:`slosh_cli.kernels.compiled` (which calls :func:`saturated`) keeps the
-old code until compiled.py changes or its cache files (``__pycache__/compiled.*.nbi``,
-``.nbc``) are removed.
+Numba's disk cache does not follow calls across files: after a change here, its cached
+``march_steps`` of :mod:`slosh_cli.kernels.compiled` (which calls :func:`saturated`) would keep
+the old code. The cache folder is therefore named by a digest of this file among the kernels'
+sources (:mod:`slosh_cli.kernels.jit_cache`): a change here starts a new cache.
 """
 
 from __future__ import annotations

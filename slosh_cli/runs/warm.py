@@ -3,7 +3,8 @@
 
 The compiled kernels (:mod:`slosh_cli.kernels.compiled`, :mod:`~slosh_cli.kernels.alloc_lp`,
 :mod:`~slosh_cli.kernels.nonlinear_tank`, :mod:`~slosh_cli.kernels.nonlinear_coupled`) are kept
-by numba on disk (``cache=True``: the ``__pycache__`` folder beside each module). On a fresh
+by numba on disk (``cache=True``, in the folder :mod:`slosh_cli.kernels.jit_cache` names by
+their sources). On a fresh
 checkout that cache is empty, and processes started at once — the test suite's workers, the
 command-line runs its tests start — each compile the same kernels at the same time (minutes of
 CPU each). :func:`warm` runs a few tiny cases, a handful of steps each, through the same entry

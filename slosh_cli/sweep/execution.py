@@ -46,9 +46,9 @@ workers with ``--nthreads 1`` (one case per process; the cases of one process ar
 time in any case).
 
 **Numba.** The compiled vessel kernel (:mod:`slosh_cli.kernels.compiled`) caches its
-machine
-code in ``__pycache__``. Workers started together on a cold cache would each compile it (about
-20 s) and write the cache at the same time. So the parent first runs, for each run kind of the
+machine code on disk (the folder of :mod:`slosh_cli.kernels.jit_cache`). Workers started
+together on a cold cache would each compile it (about 20 s) and write the cache at the same
+time. So the parent first runs, for each run kind of the
 sweep that uses the kernel (ship-only, DP, coupled), the first case of that kind shortened to a
 few steps (:func:`warm_up`): the kernel is compiled once and the workers load it from the cache.
 A cache that holds the kernels already needs no such run (it would cost seconds of the sweep's
