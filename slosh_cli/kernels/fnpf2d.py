@@ -106,8 +106,9 @@ def _pattern(nx: int, nz: int):
 
 
 def _coefficients(grid: Grid, zeta: np.ndarray) -> np.ndarray:
-    """The stencil coefficients of every unknown (9 nx (nz − 1),; :data:`_STENCIL` order, unknown
-    by unknown, as :func:`_pattern`) of the transformed Laplace equation for the surface ζ."""
+    """The stencil coefficients of every unknown, (9 nx (nz − 1),) in :data:`_STENCIL` order,
+    unknown by unknown (as :func:`_pattern`), of the transformed Laplace equation for the
+    surface ζ."""
     nz = grid.nz
     dx, ds = grid.dx, grid.dsig
     D = grid.depth + zeta
@@ -127,7 +128,8 @@ def _coefficients(grid: Grid, zeta: np.ndarray) -> np.ndarray:
 def laplace_matrix(grid: Grid, zeta: np.ndarray):
     """(A, Top): the sparse system A φ = b of the transformed Laplace equation for the
     unknowns φ_{i,j}, j = 0 … nz − 2 (the surface level is Dirichlet), and the map
-    ψ ↦ b (a sparse matrix: b = −Top ψ)."""
+    ψ ↦ b (a sparse matrix: b = −Top ψ). The solver takes the same entries as a band
+    (:func:`_potential`); this form is its check (tests/kernels/test_fnpf2d.py)."""
     (r, c), (tr, tc), top = _pattern(grid.nx, grid.nz)
     v = _coefficients(grid, zeta)
     n = grid.nx * (grid.nz - 1)

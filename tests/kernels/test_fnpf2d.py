@@ -60,6 +60,22 @@ def test_energy_and_volume_of_a_steep_free_wave():
     assert abs(w @ Z[-1]) < 1e-4 * (w @ np.abs(z0))
 
 
+def test_consistency_the_banded_solve_is_the_sparse_system():
+    """The potential the solver takes from its banded LU solves the sparse system of
+    laplace_matrix (A φ = −Top ψ) to round-off, on a rough surface and potential, on three
+    grids (the band's width and the reflected entries at the walls and the bottom)."""
+    rng = np.random.default_rng(3)
+    for nx, nz in ((9, 3), (33, 13), (20, 7)):
+        g = fp.Grid(L, 0.4, nx, nz)
+        zeta = 0.05 * np.cos(K * (g.x + L / 2)) + 0.01 * rng.standard_normal(nx)
+        psi = 0.1 * rng.standard_normal(nx)
+        A, Top = fp.laplace_matrix(g, zeta)
+        phi = fp._potential(g, zeta, psi)
+        b = -(Top @ psi)
+        assert np.abs(A @ phi - b).max() < 1e-10 * np.abs(b).max()
+        assert A.nnz > 5 * A.shape[0]  # the nine-point stencil, not a diagonal
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("kh", [0.9, 1.3, 3.0])
 def test_reference_standing_wave_frequency_against_tadjbakhsh_keller(kh):
