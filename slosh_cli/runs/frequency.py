@@ -177,17 +177,20 @@ def _direct_solve(fe, stepper, omega, F):
     return factor.solve(F.real) + 1j * factor.solve(F.imag)
 
 
-def tank_coefficients(responses, omega) -> dict:
+def tank_coefficients(responses, omega, H=None) -> dict:
     """The tanks' 6 × 6 coefficients at the frequencies ``omega`` (nω,) [rad/s], summed over
-    tanks, body axes about CO: ``H`` (nω, 6, 6) complex, and the impedance split
-    −H = −ω² A_T + iω B_T + C_T: ``A_T`` (nω, 6, 6) [kg, kg m, kg m²], ``B_T`` [kg/s …],
-    ``C_T`` (6, 6) [N/m, N, N m/rad] (static)."""
+    tanks, body axes about CO: ``H`` (nω, 6, 6) complex (given: the sum of the tanks'
+    ``load(omega)`` already computed), and the impedance split −H = −ω² A_T + iω B_T + C_T:
+    ``A_T`` (nω, 6, 6) [kg, kg m, kg m²], ``B_T`` [kg/s …], ``C_T`` (6, 6) [N/m, N, N m/rad]
+    (static)."""
     w = np.atleast_1d(np.asarray(omega, float))
-    H = np.zeros((w.size, 6, 6), complex)  # a ship without tanks: no tank coefficients
-    H0 = np.zeros((6, 6), complex)
+    H0 = np.zeros((6, 6), complex)  # a ship without tanks: no tank coefficients
     for t in responses:
-        H = H + t.load(w)
         H0 = H0 + t.load(0.0)
+    if H is None:
+        H = np.zeros((w.size, 6, 6), complex)
+        for t in responses:
+            H = H + t.load(w)
     C_T = -np.real(H0)
     A_T = np.real(H - H0) / np.where(w > 0, w, np.inf)[:, None, None] ** 2
     B_T = -np.imag(H) / np.where(w > 0, w, np.inf)[:, None, None]
@@ -277,6 +280,7 @@ def coupled_raos(setup, omega, headings, natural: bool = True, block: int = 0) -
     nw, nb = w.size, beta.size
     Xc = np.zeros((nw, nb, 6), complex)
     Xf = np.zeros((nw, nb, 6), complex)
+    H = np.zeros((nw, 6, 6), complex)  # the tanks' loads per unit ship motion
     tank_out = {r.model.name: {} for r in setup.runs}
     free = p_dry.free
     db = p_dry.db
@@ -292,10 +296,9 @@ def coupled_raos(setup, omega, headings, natural: bool = True, block: int = 0) -
             F = excitation_transfer(db, wf, np.tile(beta, m)).reshape(m, nb, 6)
         else:
             F = np.zeros((m, nb, 6), complex)
-        Zc = ship_impedance(p_dry, wb)
         for t in resp:
-            Zc = Zc - t.load(wb)
-        Xc[sl] = _solve_free(Zc, F, free)
+            H[sl] += t.load(wb)
+        Xc[sl] = _solve_free(ship_impedance(p_dry, wb) - H[sl], F, free)
         Xf[sl] = _solve_free(ship_impedance(p_frozen, wb), F, free)
         for t in resp:
             Qm = t.q_hat(wb) @ Xc[sl].transpose(0, 2, 1)  # m × 6 × nβ
@@ -319,7 +322,7 @@ def coupled_raos(setup, omega, headings, natural: bool = True, block: int = 0) -
                 dest.setdefault(k, np.zeros((nw, nb, v.shape[1]), complex))[sl] = v.transpose(
                     0, 2, 1
                 )
-    coeff = tank_coefficients(resp, w)
+    coeff = tank_coefficients(resp, w, H)
     res = RAOResult(w, beta, Xc, Xf, tank_out, coeff)
     if natural:
         res.natural = natural_frequencies(p_dry, resp, w[-1])
