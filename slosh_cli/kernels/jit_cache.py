@@ -9,8 +9,9 @@ calls (``compiled.march_steps`` calls ``alloc_lp.saturated``), a constant it rea
 numba issue #1833). Here the cache lives in a folder named by a digest of every file the kernels
 are compiled from: the modules that define them and the slosh modules those import
 (:data:`SOURCES`; ``tests/kernels/test_jit_cache.py`` checks the list against their imports).
-A change in any of them starts a new, empty cache (the first run compiles, ≈ 2–3 min); folders of
-other digests not used for :data:`KEEP_DAYS` days are removed.
+A change in any of them starts a new, empty cache (the first run compiles, ≈ 2–3 min); the
+process that creates it removes the folders of other digests not used for :data:`KEEP_DAYS`
+days.
 
 Where: ``slosh_cli/__pycache__/numba-<digest>/`` when the package folder is writable (a
 checkout, an editable install), else ``$XDG_CACHE_HOME/slosh`` (``~/.cache/slosh``); inside
@@ -106,12 +107,16 @@ def folder(environ=None) -> Path:
 
 
 def _prune(path: Path, now: float) -> None:
-    """Remove the sibling folders of other digests unused for :data:`KEEP_DAYS` days and the
-    cache files numba wrote beside the kernel modules before this folder existed
-    (``__pycache__/<module>.*.nbi``, ``.nbc``); mark ``path`` used."""
+    """Mark ``path`` used; when it is new (the first process of these sources), also remove the
+    sibling folders of other digests unused for :data:`KEEP_DAYS` days and the cache files
+    numba wrote beside the kernel modules before this folder existed
+    (``__pycache__/<module>.*.nbi``, ``.nbc``): a start with the folder in place only touches
+    it."""
     try:
+        if path.is_dir():
+            os.utime(path)
+            return
         path.mkdir(parents=True, exist_ok=True)
-        os.utime(path)
         for other in path.parent.glob(PREFIX + "*"):
             if other != path and now - other.stat().st_mtime > KEEP_DAYS * 86400.0:
                 shutil.rmtree(other, ignore_errors=True)
