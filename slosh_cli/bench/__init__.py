@@ -13,7 +13,8 @@ from slosh_cli.config import load_case
 from slosh_cli.fem.assembly import assemble_3d
 from slosh_cli.geometry import shape_of
 from slosh_cli.mesh import mesh_tank
-from slosh_cli.tank import build_tank, tank_modes
+from slosh_cli.tank.modes import tank_modes
+from slosh_cli.tank.tank_model import build_tank
 
 CASES = Path(__file__).resolve().parents[2] / "cases"
 

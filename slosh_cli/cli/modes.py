@@ -17,7 +17,8 @@ from slosh_cli.errors import SloshInputError
 from slosh_cli.io.folders import output_folder
 from slosh_cli.mesh.estimate import check_case
 from slosh_cli.models.stability import free_surface_gm_loss
-from slosh_cli.tank import build_tank, tank_modes
+from slosh_cli.tank.modes import tank_modes
+from slosh_cli.tank.tank_model import build_tank
 
 #: What ``slosh modes`` says of a tank without a free surface (a closed tank filled to its top).
 NO_FREE_SURFACE = (

@@ -23,7 +23,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.special import ndtr
 
 #: DNV CN 30.5 (2000) Table 2-2, North Atlantic: Weibull (α [m], β, γ [m]) of Hs and the
 #: coefficients (a0, a1, a2), (b0, b1, b2) of μ(h) = a0 + a1 h^a2, σ(h) = b0 + b1 exp(b2 h).
@@ -62,6 +61,8 @@ def north_atlantic(n_gauss: int = 40) -> Scatter:
     h_edges = np.arange(0.0, 18.0)
     t_edges = np.arange(1.0, 20.0)
     x, w = np.polynomial.legendre.leggauss(n_gauss)
+    from scipy.special import ndtr  # here: scipy.special is 0.1 s of every start
+
     p = np.zeros((h_edges.size - 1, t_edges.size - 1))
     for i, (lo, hi) in enumerate(zip(h_edges[:-1], h_edges[1:], strict=True)):
         lo = max(lo, gamma)

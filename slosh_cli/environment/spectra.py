@@ -22,7 +22,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.special import gammaln
 
 from slosh_cli.errors import SloshInputError
 
@@ -183,7 +182,7 @@ def cos2s_spreading(theta: ArrayLike, s: float) -> np.ndarray:
     if s <= 0:
         raise ValueError("the cos-2s exponent s must be > 0")
     th = _wrap(np.asarray(theta, dtype=float))
-    c = math.exp(gammaln(s + 1.0) - gammaln(s + 0.5)) / (2.0 * math.sqrt(math.pi))
+    c = math.exp(math.lgamma(s + 1.0) - math.lgamma(s + 0.5)) / (2.0 * math.sqrt(math.pi))
     return c * np.abs(np.cos(0.5 * th)) ** (2.0 * s)
 
 
@@ -196,7 +195,7 @@ def cosn_spreading(theta: ArrayLike, n: float) -> np.ndarray:
     if n <= 0:
         raise ValueError("the cos-n exponent n must be > 0")
     th = _wrap(np.asarray(theta, dtype=float))
-    c = math.exp(gammaln(1.0 + 0.5 * n) - gammaln(0.5 + 0.5 * n)) / math.sqrt(math.pi)
+    c = math.exp(math.lgamma(1.0 + 0.5 * n) - math.lgamma(0.5 + 0.5 * n)) / math.sqrt(math.pi)
     return np.where(np.abs(th) <= 0.5 * math.pi, c * np.abs(np.cos(th)) ** n, 0.0)
 
 

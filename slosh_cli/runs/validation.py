@@ -15,7 +15,8 @@ from slosh_cli.config import Case, validate
 from slosh_cli.constants import G
 from slosh_cli.geometry import shape_of
 from slosh_cli.mesh import mesh_tank
-from slosh_cli.tank import build_tank, tank_modes
+from slosh_cli.tank.modes import tank_modes
+from slosh_cli.tank.tank_model import build_tank
 
 
 @dataclass(frozen=True)

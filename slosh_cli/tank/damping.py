@@ -36,7 +36,6 @@ import sys
 
 import numpy as np
 import scipy
-from scipy.special import jnp_zeros, jv
 
 from slosh_cli.tank.cache import arrays_cached
 
@@ -82,6 +81,8 @@ def cylinder_damping(omega, nu, radius, depth, m, kr):
     m, kr = np.asarray(m, float), np.asarray(kr, float)
     k = kr / R
     IC, IS = _ics(k, h)
+    from scipy.special import jv  # here: scipy.special is 0.1 s of every start
+
     J = jv(m, kr)
     cm = np.where(m > 0, np.pi, 2 * np.pi)
     N = 0.5 * R * R * (1 - m * m / (kr * kr)) * J * J
@@ -111,6 +112,8 @@ def _bessel_table() -> tuple[np.ndarray, np.ndarray]:
     module's source)."""
 
     def compute():
+        from scipy.special import jnp_zeros  # here: scipy.special is 0.1 s of every start
+
         ms, krs = [], []
         for m in range(_N_SEARCH):
             roots = jnp_zeros(m, _N_SEARCH)

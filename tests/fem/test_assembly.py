@@ -10,7 +10,8 @@ from slosh_cli.fem.assembly import assemble_3d
 from slosh_cli.fem.eigen import natural_modes
 from slosh_cli.geometry import shape_of
 from slosh_cli.mesh import mesh_tank
-from slosh_cli.tank import build_tank, tank_modes
+from slosh_cli.tank.modes import tank_modes
+from slosh_cli.tank.tank_model import build_tank
 
 G = 9.81
 

@@ -352,7 +352,8 @@ def test_right_cone_exact_antisymmetric_mode(make_tank, fill):
     """A cone of 45° semi-apex angle (apex down) filled to depth h: φ = x z is harmonic, has no
     normal derivative on the wall r = z and satisfies the free-surface condition with ω² = g / h
     exactly, at every depth (the axisymmetric analogue of the 90° V-trough; Lamb §258)."""
-    from slosh_cli.tank import build_tank, tank_modes
+    from slosh_cli.tank.modes import tank_modes
+    from slosh_cli.tank.tank_model import build_tank
 
     t = make_tank({"type": "revolution", "profile": [[0.0, 0.0], [4.0, 4.0]]}, fill)
     found = tank_modes(build_tank(t), 4)

@@ -83,7 +83,7 @@ def test_no_constant_mode_nothing_dropped():
 
 
 def tank_fe(geometry: dict, fill: float, harmonic: int | None = None, **mesh):
-    from slosh_cli.tank import build_tank
+    from slosh_cli.tank.tank_model import build_tank
     from tests.conftest import tank_config
 
     model = build_tank(tank_config(geometry, fill, mesh=mesh), harmonics=(0, 1, 2))

@@ -11,9 +11,10 @@ from slosh_cli.fem.fe_model import FEModel
 from slosh_cli.kernels.direct_newmark import Newmark, static_pressure
 from slosh_cli.kernels.tank_march import simulate
 from slosh_cli.models.tanks import prepare
-from slosh_cli.tank import build_tank, tank_modes
 from slosh_cli.tank import response as rsp
+from slosh_cli.tank.modes import tank_modes
 from slosh_cli.tank.motion import Harmonic
+from slosh_cli.tank.tank_model import build_tank
 
 G = 9.81
 

@@ -16,7 +16,7 @@ from slosh_cli.kernels.tank_march import simulate
 from slosh_cli.models.tanks import choose_solver, prepare
 from slosh_cli.tank import modal as md
 from slosh_cli.tank import response as rsp
-from slosh_cli.tank import tank_modes
+from slosh_cli.tank.modes import tank_modes
 from slosh_cli.tank.motion import Harmonic
 from tests.tank.analytic import (
     G,

@@ -18,7 +18,7 @@ from slosh_cli.fem.linalg import Factor
 from slosh_cli.geometry import shape_of
 from slosh_cli.mesh.estimate import check_case, estimate_case, factor_nnz
 from slosh_cli.mesh.plan import plan_mesh
-from slosh_cli.tank import build_tank
+from slosh_cli.tank.tank_model import build_tank
 
 CASES = Path(__file__).resolve().parents[2] / "cases"
 PAPER = {"type": "rectangular", "length": 50.0, "width": 12.0, "height": 8.0}

@@ -113,7 +113,7 @@ def test_no_millimetre_side_above_the_45_degree_level(make_tank, geometry, fill)
     converge"). Such a side is absorbed by its smooth neighbour and cut again at a regular
     share: every side is at least SLIVER_SIDE of the longest, and the FE model assembles."""
     from slosh_cli.mesh.patch import SLIVER_SIDE, four_sides
-    from slosh_cli.tank import build_tank
+    from slosh_cli.tank.tank_model import build_tank
 
     t = make_tank(geometry, fill)
     shape = shape_of(t.geometry)

@@ -256,7 +256,7 @@ def crossing_period(t, y):
 def tank(geometry, fill, size, grading=2.0, position=(0.0, 0.0, 0.0), c=float("inf")):
     """A built tank model (mesh + FE) of the test liquid (density RHO, sound speed c [m/s])."""
     from slosh_cli.config.schema import Tank
-    from slosh_cli.tank import build_tank
+    from slosh_cli.tank.tank_model import build_tank
 
     cfg = Tank.model_validate(
         dict(

@@ -11,7 +11,7 @@ import scipy.sparse as sp
 
 from slosh_cli.tank import modal as md
 from slosh_cli.tank import response as rsp
-from slosh_cli.tank import tank_modes
+from slosh_cli.tank.modes import tank_modes
 from tests.tank.analytic import RHO, G, cyl_modes, tank
 
 W, LX, DEPTH = 1.0, 0.2, 0.5

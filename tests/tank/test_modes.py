@@ -21,7 +21,8 @@ from hypothesis import strategies as st
 
 from slosh_cli.geometry import shape_of
 from slosh_cli.mesh import default_size
-from slosh_cli.tank import build_tank, tank_modes
+from slosh_cli.tank.modes import tank_modes
+from slosh_cli.tank.tank_model import build_tank
 from tests.conftest import tank_config
 
 G = 9.81

@@ -15,8 +15,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
-from scipy.special import gamma
 
 from slosh_cli.errors import SloshInputError
 from slosh_cli.vessel.hydro.conventions import S6
@@ -51,6 +49,10 @@ class PanelMesh:
 # --------------------------------------------------------------------------- section shapes
 def superellipse_cm(n: float) -> float:
     """Area coefficient of the super-ellipse |y/b|^n + |z/T|^n = 1 in its b × T box."""
+    # here: scipy.special is 0.1 s of every start (its gamma, not math.gamma: the committed
+    # example meshes are its digits, tests/vessel/hydro/test_mesh_hulls.py)
+    from scipy.special import gamma
+
     return gamma(1 + 1 / n) ** 2 / gamma(1 + 2 / n)
 
 
@@ -58,6 +60,8 @@ def fit_section_exponent(cm: float) -> float:
     """Super-ellipse exponent n with :func:`superellipse_cm` (n) = cm (0.5 < cm < 0.995)."""
     if not 0.5 < cm < 0.995:
         raise ValueError(f"midship coefficient Cb/Cw = {cm:.3f} outside (0.5, 0.995)")
+    from scipy.optimize import brentq  # here: scipy.optimize is 0.2-0.3 s of every start
+
     return brentq(lambda n: superellipse_cm(n) - cm, 1.0 + 1e-9, 400.0, xtol=1e-12)
 
 
@@ -82,6 +86,8 @@ def fit_waterline_exponents(cw: float, lcb_over_half_length: float) -> tuple[flo
     target = lcb_over_half_length
     if not lcb(lo) < target < lcb(hi):
         raise ValueError(f"LCB/(L/2) = {target:.3f} cannot be reached with Cw = {cw:.3f}")
+    from scipy.optimize import brentq  # here: scipy.optimize is 0.2-0.3 s of every start
+
     uf = brentq(lambda u: lcb(u) - target, lo, hi, xtol=1e-14)
     return p_of(uf), p_of(2 * cw - uf)
 

@@ -22,7 +22,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq, root
 
 from slosh_cli.errors import SloshInputError
 from slosh_cli.vessel.hydro.conventions import S3, S6
@@ -145,6 +144,8 @@ def draft_for_volume(surface: HullSurface, volume: float, heel=0.0, trim=0.0) ->
 
     if f(lo) >= 0:
         return lo
+    from scipy.optimize import brentq  # here: scipy.optimize is 0.2-0.3 s of every start
+
     return brentq(f, lo, hi, xtol=1e-13 * hi, rtol=4 * np.finfo(float).eps)
 
 
@@ -178,6 +179,8 @@ def equilibrium(surface: HullSurface, mass: float, cog_keel, rho: float, *, tol:
     starts += [np.array([T0, side * a, 0.0]) for a in (0.3, 0.6, -0.3)]
     best = None
     for q0 in starts:
+        from scipy.optimize import root  # here: scipy.optimize is 0.2-0.3 s of every start
+
         sol = root(residual, q0, method="hybr", options={"xtol": 1e-13})
         if not np.all(np.abs(residual(sol.x)) < tol * size):
             continue

@@ -9,7 +9,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from slosh_cli.errors import SloshInputError
 from slosh_cli.vessel.hydro.conventions import MIRROR, S3
@@ -87,6 +86,8 @@ def infinite_frequency_added_mass(omega, A, B, source: str, notes: list) -> np.n
     if use.sum() == 0 or len(omega) < 3:
         notes.append(f"{source}: no A(inf) and too few frequencies: A at the highest taken")
         return np.array(A[np.argmax(omega)])
+    from scipy.interpolate import CubicSpline  # here: scipy.interpolate is 0.1 s of every start
+
     spline = CubicSpline(np.concatenate([[0.0], omega]), np.concatenate([np.zeros((1, 6, 6)), B]),
                          axis=0)  # fmt: skip
     nu = np.linspace(0.0, top, 4001)

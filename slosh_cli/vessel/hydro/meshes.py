@@ -35,7 +35,6 @@ from pathlib import Path
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 from slosh_cli.errors import SloshInputError
 from slosh_cli.vessel.hydro.conventions import S3
@@ -279,6 +278,8 @@ def edge_table(faces: np.ndarray):
 
 def merge_vertices(vertices: np.ndarray, faces: np.ndarray, tol: float):
     """Vertices closer than ``tol`` [m] merged into one (STL stores each triangle's own corners)."""
+    from scipy.spatial import cKDTree  # here: scipy.spatial is 0.25 s of every start
+
     pairs = cKDTree(vertices).query_pairs(tol, output_type="ndarray")
     n = len(vertices)
     graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
@@ -367,6 +368,8 @@ def mirror_symmetric(vertices: np.ndarray, faces: np.ndarray) -> bool:
     port, stbd = c[:, 1] > tol, c[:, 1] < -tol
     if np.any(~port & ~stbd) or port.sum() != stbd.sum():
         return False
+    from scipy.spatial import cKDTree  # here: scipy.spatial is 0.25 s of every start
+
     d, _ = cKDTree(c[stbd] * [1.0, -1.0, 1.0]).query(c[port])
     return bool(np.all(d < 10 * tol))
 
