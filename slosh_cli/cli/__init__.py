@@ -7,6 +7,10 @@ Every command takes ``-h`` / ``--help``; ``slosh --version`` prints the version;
 (anywhere on the line, or ``SLOSH_DEBUG=1``) shows the full traceback of an unexpected error,
 which otherwise is one line with a hint. A command whose module fails to import stays listed and
 fails with an error naming the module (exit 1), instead of vanishing.
+
+The help (``slosh``, ``slosh -h``) lists the commands by their one-line summaries
+(:data:`SUMMARY`) without importing their modules: a command's module is imported when the line
+names it, so the help starts as fast as the package does (docs/performance.md "Start-up").
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ from __future__ import annotations
 import errno
 import gc
 import importlib
+import importlib.util
 import os
 import sys
 import traceback
@@ -61,10 +66,30 @@ COMMANDS = {
     "operability": "operability",
 }
 
+#: command name → its line in the help's list of commands (the long help is the docstring of
+#: the command's function, shown by ``slosh <command> -h``)
+SUMMARY = {
+    "modes": "Natural sloshing modes of each tank and its GM loss.",
+    "run": "Time-domain run: tanks, a ship, or both coupled.",
+    "rao": "Coupled RAOs, tank responses and sea-state statistics.",
+    "check": "Validate a case; exit 0 when `slosh run` would start.",
+    "plot": "Re-draw the plots of a result file.",
+    "hydro": "Hull hydrodynamics by BEM, or from another tool's files.",
+    "validate": "Run the analytic and published benchmarks, or check a case.",
+    "sweep": "Run a case over values of its keys; parallel, resumable.",
+    "compare": "Compare two runs; exit 1 beyond the tolerance.",
+    "report": "Write a run as one self-contained HTML file.",
+    "export": "Write a result file as CSV.",
+    "capability": "DP capability: the largest wind held, per direction.",
+    "operability": "Operability over a scatter diagram, per heading.",
+}
+
 #: command name → why its module could not be imported
 UNAVAILABLE: dict[str, str] = {}
 
-_state = {"registered": set(), "debug": False}
+#: "registered": the commands whose module was imported; "listed": those standing in the help
+#: by their summary alone (their module not imported)
+_state = {"registered": set(), "listed": set(), "debug": False}
 
 
 class CommandUnavailable(RuntimeError):
@@ -112,24 +137,62 @@ def _named_command(argv: list[str]) -> str | None:
 
 
 def _register(argv: list[str] | None = None) -> None:
-    """Import the command modules (importing one adds its command to ``app``): the named
-    command's alone when the line names one — the others' imports (xarray and pandas among them)
-    would add seconds to the start of every process —, each of them otherwise (the help lists
-    them all; a usage error names them). A module that fails to import is replaced by a command
-    that reports the failure."""
+    """Make the commands known to ``app``: the named command's module imported (importing it adds
+    the command) when the line names one; otherwise (the help, a usage error) every command
+    listed by its :data:`SUMMARY` without importing its module — the modules' imports (numba,
+    scipy, xarray among them) would add seconds to the help. A module that fails to import, or
+    that cannot be found when the help lists it, is replaced by a command that reports the
+    failure."""
     named = _named_command(argv or [])
-    todo = {named: COMMANDS[named]} if named is not None else COMMANDS
-    for name, mod in todo.items():
-        if name in _state["registered"]:
+    if named is not None:
+        _import_command(named)
+        return
+    for name, mod in COMMANDS.items():
+        if name in _state["registered"] or name in _state["listed"]:
             continue
-        _state["registered"].add(name)
         module = f"slosh_cli.cli.{mod}"
-        try:
-            importlib.import_module(module)
-        except Exception as exc:  # a broken or missing command module: say so when it is used
-            reason = f"{type(exc).__name__}: {exc}"
-            UNAVAILABLE[name] = reason
-            _unavailable_command(name, module, reason)
+        if importlib.util.find_spec(module) is None:
+            _state["registered"].add(name)
+            UNAVAILABLE[name] = f"ModuleNotFoundError: no module named {module!r}"
+            _unavailable_command(name, module, UNAVAILABLE[name])
+            continue
+        _state["listed"].add(name)
+        _listed_command(name)
+
+
+def _import_command(name: str) -> None:
+    """Import the module of command ``name`` (once); its line in the help is its summary."""
+    if name in _state["registered"]:
+        return
+    _state["registered"].add(name)
+    if name in _state["listed"]:  # the help's stand-in gives way to the command itself
+        _state["listed"].discard(name)
+        app.registered_commands[:] = [c for c in app.registered_commands if c.name != name]
+    module = f"slosh_cli.cli.{COMMANDS[name]}"
+    try:
+        importlib.import_module(module)
+    except Exception as exc:  # a broken or missing command module: say so when it is used
+        reason = f"{type(exc).__name__}: {exc}"
+        UNAVAILABLE[name] = reason
+        _unavailable_command(name, module, reason)
+        return
+    for info in app.registered_commands:
+        if (info.name or info.callback.__name__.replace("_", "-")) == name:
+            info.short_help = info.short_help or SUMMARY[name]
+
+
+def _listed_command(name: str) -> None:
+    """The help's stand-in for command ``name``: its summary, its module not imported. Never
+    run: a line that names the command imports the command itself first (:func:`_register`)."""
+
+    def command(ctx: typer.Context) -> None:
+        raise CommandUnavailable(f"command {name!r} was listed but not loaded")
+
+    app.command(
+        name=name,
+        help=SUMMARY[name],
+        context_settings={"ignore_unknown_options": True, "allow_extra_args": True},
+    )(command)
 
 
 def debug_enabled() -> bool:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from slosh_cli.cli import COMMANDS, main
+from slosh_cli.cli import COMMANDS, SUMMARY, main
 from slosh_cli.constants import __version__
 
 SLOSH = Path(sys.executable).with_name("slosh")
@@ -193,7 +193,8 @@ def test_a_command_whose_module_fails_to_import_says_so():
 def test_a_named_command_imports_its_own_module_alone():
     """`slosh check …` imports slosh_cli.cli.check and none of the other command modules (nor
     xarray, which `slosh export` needs): a process that runs one command starts without the
-    others' imports; the help, asked for afterwards in the same process, lists every command."""
+    others' imports; the help, asked for afterwards in the same process, lists every command
+    and imports none of the others either."""
     code = (
         "import sys\n"
         "from slosh_cli.cli import COMMANDS, main\n"
@@ -201,15 +202,43 @@ def test_a_named_command_imports_its_own_module_alone():
         "print(sorted(m for m in sys.modules if m.startswith('slosh_cli.cli.')),\n"
         "      'xarray' in sys.modules)\n"
         "assert main(['-h']) == 0\n"
-        "print(all(f'slosh_cli.cli.{m}' in sys.modules for m in COMMANDS.values()))\n"
+        "print(sorted(m for m in sys.modules if m.startswith('slosh_cli.cli.')))\n"
+        "assert main(['check', 'nope.yaml']) == 2\n"
     )
     r = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, env=ENV, timeout=120
     )
     assert r.returncode == 0, r.stderr
-    first, *_, last = r.stdout.strip().splitlines()
-    assert first == "['slosh_cli.cli.check'] False", first
-    assert last == "True"
+    lines = r.stdout.strip().splitlines()
+    assert lines[0] == "['slosh_cli.cli.check'] False", lines[0]
+    assert lines[-1] == "['slosh_cli.cli.check']", lines[-1]
+    assert all(c in r.stdout for c in COMMANDS)
+
+
+def test_the_help_lists_every_command_without_importing_the_solvers():
+    """`slosh -h` in a fresh process: every command on one line of its summary
+    (slosh_cli.cli.SUMMARY), and none of the command modules, numba, scipy or xarray imported
+    (they made the help take 4.5 s; docs/performance.md "Start-up"). The long help of a command
+    is its own: `slosh run -h` shows its options."""
+    code = (
+        "import sys\n"
+        "from slosh_cli.cli import main\n"
+        "assert main(['-h']) == 0\n"
+        "heavy = ('numba', 'scipy', 'xarray', 'skfem', 'matplotlib')\n"
+        "print(sorted(m for m in sys.modules if m.startswith('slosh_cli.cli.')\n"
+        "             or m.split('.')[0] in heavy))\n"
+    )
+    env = {**ENV, "COLUMNS": "200"}
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                       timeout=120)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines()[-1] == "[]"
+    assert set(SUMMARY) == set(COMMANDS)
+    for name, line in SUMMARY.items():
+        assert "\n" not in line and len(line) <= 62, name  # one line of an 80-column help
+        assert any(name in row and line in row for row in r.stdout.splitlines()), name
+    r = slosh("run", "-h")
+    assert r.returncode == 0 and "--overwrite" in r.stdout and SUMMARY["run"] not in r.stdout
 
 
 LONG_NAME = "a" * 300  # one path part beyond the 255 bytes a Linux file system holds
