@@ -213,8 +213,8 @@
   tests: [tests/vessel/test_allocation.py]
 - name: thruster-force-yaw-arm
   file: slosh_cli/vessel/thrusters.py
-  original: "(fy * pos[:, 0] - fx * pos[:, 1]).sum(-1)"
-  replacement: "(fy * pos[:, 0] + fx * pos[:, 1]).sum(-1)"
+  original: "Wx[:, 0], Wx[:, 4], Wx[:, 5] = 1.0, lz, -pos[:, 1]"
+  replacement: "Wx[:, 0], Wx[:, 4], Wx[:, 5] = 1.0, lz, pos[:, 1]"
   physics: "delivered yaw moment N = Σ l_x Y − l_y X of the units"
   tests: [tests/vessel/test_thrusters.py]
 - name: thruster-load-roll-arm
@@ -281,8 +281,8 @@
   tests: [tests/runs/test_coupled.py]
 - name: coupling-rao-tank-load-sign
   file: slosh_cli/runs/frequency.py
-  original: "Zc = ship_impedance(p_dry, wi) - sum(t.load(wi) for t in resp)"
-  replacement: "Zc = ship_impedance(p_dry, wi) + sum(t.load(wi) for t in resp)"
+  original: "Xc[sl] = _solve_free(ship_impedance(p_dry, wb) - H[sl], F, free)"
+  replacement: "Xc[sl] = _solve_free(ship_impedance(p_dry, wb) + H[sl], F, free)"
   physics: "sign of the tanks' load H(ω) in the coupled impedance of slosh rao"
   tests: [tests/runs/test_frequency.py]
 - name: coupling-compiled-modal-update
@@ -595,8 +595,8 @@
   tests: [tests/environment/test_wind.py]
 - name: frequency-response-damping-sign
   file: slosh_cli/vessel/dynamics.py
-  original: "H = -(wn**2) * (p.M_RB + a) + 1j * wn * (b + p.B_v + p.D_L) + p.G"
-  replacement: "H = -(wn**2) * (p.M_RB + a) - 1j * wn * (b + p.B_v + p.D_L) + p.G"
+  original: "H = -(w3**2) * (p.M_RB + A) + 1j * w3 * (B + p.B_v + p.D_L) + p.G"
+  replacement: "H = -(w3**2) * (p.M_RB + A) - 1j * w3 * (B + p.B_v + p.D_L) + p.G"
   physics: "sign of iωB in the linear RAO (e^{+iωt}): the response lags the force below resonance"
   tests: [tests/vessel/test_dynamics.py]
 - name: frozen-mass-central-moments
