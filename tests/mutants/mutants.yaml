@@ -815,3 +815,57 @@
   replacement: "H[i, i] = -M[i, i] * WF_HOLD_OMEGA**2"
   physics: "sign of the WF run's hold spring (m + A∞) ω_h² with memory radiation (docs/vessel.md, LF and WF)"
   tests: [tests/runs/test_ship_vessel.py]
+- name: jonswap-normaliser-sign
+  file: slosh_cli/environment/spectra.py
+  original: "1.0 - 0.287 * math.log(gamma)"
+  replacement: "1.0 + 0.287 * math.log(gamma)"
+  physics: "JONSWAP normalising factor A_γ = 1 − 0.287 ln γ (DNV-RP-C205 §3.5.5): 4√m0 = Hs"
+  tests: [tests/environment/test_spectra.py, tests/environment/test_waves.py]
+- name: jonswap-sigma-below-peak
+  file: slosh_cli/environment/spectra.py
+  original: "SIGMA_BELOW = 0.07"
+  replacement: "SIGMA_BELOW = 0.09"
+  physics: "JONSWAP spectral width σ = 0.07 below the peak frequency, 0.09 above"
+  tests: [tests/environment/test_spectra.py, tests/environment/test_waves.py]
+- name: jonswap-peak-exponent-square
+  file: slosh_cli/environment/spectra.py
+  original: "((w - wp) / (sigma * wp)) ** 2"
+  replacement: "((w - wp) / (sigma * wp)) ** 1"
+  physics: "JONSWAP peak enhancement γ^exp(−(ω − ω_p)² / (2σ²ω_p²))"
+  tests: [tests/environment/test_spectra.py, tests/environment/test_waves.py]
+- name: pierson-moskowitz-hs-square
+  file: slosh_cli/environment/spectra.py
+  original: "5.0 / 16.0 * hs**2"
+  replacement: "5.0 / 16.0 * hs"
+  physics: "Pierson–Moskowitz level 5/16 Hs² ω_p⁴ ω⁻⁵: the spectrum scales with Hs²"
+  tests: [tests/environment/test_spectra.py, tests/environment/test_waves.py]
+- name: pierson-moskowitz-shape-exponent
+  file: slosh_cli/environment/spectra.py
+  original: "np.exp(-1.25 * x**-4)"
+  replacement: "np.exp(-1.25 * x**-5)"
+  physics: "Pierson–Moskowitz shape exp(−5/4 (ω/ω_p)⁻⁴)"
+  tests: [tests/environment/test_spectra.py, tests/environment/test_waves.py]
+- name: dnv-gamma-slope
+  file: slosh_cli/environment/spectra.py
+  original: "math.exp(5.75 - 1.15 * r)"
+  replacement: "math.exp(5.75 - 1.25 * r)"
+  physics: "DNV-RP-C205 §3.5.5 peak factor γ = exp(5.75 − 1.15 Tp/√Hs) between 3.6 and 5"
+  tests: [tests/environment/test_spectra.py]
+- name: cos2s-normalisation
+  file: slosh_cli/environment/spectra.py
+  original: "math.lgamma(s + 1.0) - math.lgamma(s + 0.5)"
+  replacement: "math.lgamma(s + 1.0) - math.lgamma(s + 1.5)"
+  physics: "cos-2s spreading Γ(s + 1) / (2√π Γ(s + ½)): ∫ D dθ = 1 (Longuet-Higgins 1963)"
+  tests: [tests/environment/test_spectra.py]
+- name: cos2s-exponent
+  file: slosh_cli/environment/spectra.py
+  original: "np.abs(np.cos(0.5 * th)) ** (2.0 * s)"
+  replacement: "np.abs(np.cos(0.5 * th)) ** s"
+  physics: "cos-2s spreading shape cos^{2s}(θ/2)"
+  tests: [tests/environment/test_spectra.py]
+- name: cosn-normalisation
+  file: slosh_cli/environment/spectra.py
+  original: "math.lgamma(1.0 + 0.5 * n) - math.lgamma(0.5 + 0.5 * n)"
+  replacement: "math.lgamma(1.0 + 0.5 * n) - math.lgamma(1.5 + 0.5 * n)"
+  physics: "cosⁿ spreading Γ(1 + n/2) / (√π Γ(½ + n/2)) (DNV-RP-C205 §3.5.8): ∫ D dθ = 1"
+  tests: [tests/environment/test_spectra.py]
