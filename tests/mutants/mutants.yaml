@@ -869,3 +869,95 @@
   replacement: "math.lgamma(1.0 + 0.5 * n) - math.lgamma(1.5 + 0.5 * n)"
   physics: "cosⁿ spreading Γ(1 + n/2) / (√π Γ(½ + n/2)) (DNV-RP-C205 §3.5.8): ∫ D dθ = 1"
   tests: [tests/environment/test_spectra.py]
+
+# ------------------------------------------------------------------ wave kinematics, frames, statistics, Gauss-Markov, Newmark (2026-12-24)
+- name: dispersion-depth-term
+  file: slosh_cli/environment/waves.py
+  original: f = g * k * th - w**2
+  replacement: f = g * k - w**2
+  physics: "finite-depth dispersion ω² = g k tanh(k h) (Faltinsen 1990, ch. 2)"
+  tests: [tests/environment/test_waves.py]
+- name: wave-phase-direction-sign
+  file: slosh_cli/environment/waves.py
+  original: kx = self.k * (x * np.cos(self.direction) + y * np.sin(self.direction))
+  replacement: kx = self.k * (x * np.cos(self.direction) - y * np.sin(self.direction))
+  physics: 'wave phase k (x cos β + y sin β), NED: the direction the waves travel to'
+  tests: [tests/environment/test_waves.py]
+- name: hs-of-variance
+  file: slosh_cli/environment/waves.py
+  original: return 4.0 * math.sqrt(self.variance)
+  replacement: return 2.0 * math.sqrt(self.variance)
+  physics: "Hs = 4 √m0 of the realised components"
+  tests: [tests/environment/test_waves.py]
+- name: rotation-yaw-sign
+  file: slosh_cli/vessel/kinematics.py
+  original: np.stack([sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf], -1)
+  replacement: np.stack([-sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf], -1)
+  physics: 'R_b^n(Θ) row 2, column 1: sin ψ cos θ (Fossen 2011 eq. 2.18)'
+  tests: [tests/vessel/test_kinematics.py]
+- name: rotation-pitch-sign
+  file: slosh_cli/vessel/kinematics.py
+  original: np.stack([-st, ct * sf, ct * cf], -1)
+  replacement: np.stack([st, ct * sf, ct * cf], -1)
+  physics: 'R_b^n(Θ) row 3, column 1: −sin θ (Fossen 2011 eq. 2.18)'
+  tests: [tests/vessel/test_kinematics.py]
+- name: angular-transform-yaw-row
+  file: slosh_cli/vessel/kinematics.py
+  original: np.stack([zero, sf / ct, cf / ct], -1)
+  replacement: np.stack([zero, sf * ct, cf / ct], -1)
+  physics: 'T_Θ row 3: ψ̇ = (sin φ q + cos φ r)/cos θ (Fossen 2011 eq. 2.28)'
+  tests: [tests/vessel/test_kinematics.py]
+- name: angular-transform-pitch-row
+  file: slosh_cli/vessel/kinematics.py
+  original: np.stack([zero, cf, -sf], -1)
+  replacement: np.stack([zero, cf, sf], -1)
+  physics: 'T_Θ row 2: θ̇ = cos φ q − sin φ r (Fossen 2011 eq. 2.28)'
+  tests: [tests/vessel/test_kinematics.py]
+- name: mpm-two-ln
+  file: slosh_cli/io/summary.py
+  original: return np.abs(mean) + std * np.sqrt(2.0 * np.log(np.maximum(n, 1.0)))
+  replacement: return np.abs(mean) + std * np.sqrt(1.0 * np.log(np.maximum(n, 1.0)))
+  physics: "most probable maximum |μ| + σ √(2 ln(T/T_z)) (Ochi 1998 §8)"
+  tests: [tests/io/test_summary.py]
+- name: tz-two-pi
+  file: slosh_cli/io/summary.py
+  original: tz = np.where(m2 > 0, 2.0 * math.pi * std / np.sqrt(np.where(m2 > 0, m2, 1.0)), np.inf)
+  replacement: tz = np.where(m2 > 0, math.pi * std / np.sqrt(np.where(m2 > 0, m2, 1.0)), np.inf)
+  physics: "zero-up-crossing period T_z = 2π √(m0/m2) (Rice)"
+  tests: [tests/io/test_summary.py]
+- name: rms-mean-term
+  file: slosh_cli/io/summary.py
+  original: '"rms": np.sqrt(mean**2 + std**2),'
+  replacement: '"rms": np.sqrt(std**2),'
+  physics: "RMS √(μ² + σ²): the mean counts"
+  tests: [tests/sweep/test_statistics.py]
+- name: gauss-markov-kick-variance
+  file: slosh_cli/environment/gauss_markov.py
+  original: kick = sigma * math.sqrt(1.0 - phi * phi) * rng
+  replacement: kick = sigma * math.sqrt(1.0 - phi) * rng
+  physics: 'first-order Gauss-Markov process: kick σ √(1 − φ²) keeps the stationary variance σ²'
+  tests: [tests/environment/test_current.py]
+- name: gauss-markov-decay
+  file: slosh_cli/environment/gauss_markov.py
+  original: phi = math.exp(-dt / time_constant)
+  replacement: phi = math.exp(-2.0 * dt / time_constant)
+  physics: "Gauss-Markov decay φ = exp(−Δt/τ) per step (Fossen 2011 §8.3)"
+  tests: [tests/environment/test_current.py]
+- name: newmark-beta
+  file: slosh_cli/kernels/direct_newmark.py
+  original: BETA = 0.25
+  replacement: BETA = 0.3
+  physics: "Newmark average acceleration β = 1/4 (unconditionally stable, no period error beyond second order)"
+  tests: [tests/kernels/test_direct_newmark.py, tests/kernels/test_modal_newmark.py]
+- name: double-amplitude-4sigma
+  file: slosh_cli/io/summary.py
+  original: '"double_amplitude": 4.0 * std,'
+  replacement: '"double_amplitude": 2.0 * std,'
+  physics: "the significant double amplitude 4σ (DNV-RP-C205 §3.5)"
+  tests: [tests/sweep/test_statistics.py, tests/io/test_summary.py]
+- name: significant-4sigma
+  file: slosh_cli/io/summary.py
+  original: '"significant": 4.0 * std,'
+  replacement: '"significant": 2.0 * std,'
+  physics: "the significant value 4σ (ITTC), the statistic the sweep's summary names 'significant'"
+  tests: [tests/sweep/test_statistics.py, tests/io/test_summary.py]
