@@ -961,3 +961,39 @@
   replacement: '"significant": 2.0 * std,'
   physics: "the significant value 4σ (ITTC), the statistic the sweep's summary names 'significant'"
   tests: [tests/sweep/test_statistics.py, tests/io/test_summary.py]
+- name: box-transverse-moment
+  file: slosh_cli/geometry/__init__.py
+  original: "i_t=L * b**3 / 12.0,"
+  replacement: "i_t=L * b**3 / 6.0,"
+  physics: "free-surface transverse second moment i_t = L b³/12 of a rectangular tank (the GM loss ρ i_t/Δ)"
+  tests: [tests/geometry/test_shapes.py]
+- name: box-longitudinal-moment
+  file: slosh_cli/geometry/__init__.py
+  original: "i_l=b * L**3 / 12.0,"
+  replacement: "i_l=b * L**2 / 12.0,"
+  physics: "free-surface longitudinal second moment i_l = b L³/12 of a rectangular tank"
+  tests: [tests/geometry/test_shapes.py]
+- name: circle-second-moment
+  file: slosh_cli/geometry/__init__.py
+  original: "i = np.pi * a**4 / 4.0"
+  replacement: "i = np.pi * a**4 / 2.0"
+  physics: "second moment π a⁴/4 of a circular free surface"
+  tests: [tests/geometry/test_shapes.py]
+- name: revolution-simpson-volume
+  file: slosh_cli/geometry/revolution.py
+  original: "vol = np.pi * np.sum(w * (r2[0] + 4 * r2[1] + r2[2]))"
+  replacement: "vol = np.pi * np.sum(w * (r2[0] + 2 * r2[1] + r2[2]))"
+  physics: "liquid volume of a tank of revolution, π ∫ r² dz by Simpson's rule (weights 1, 4, 1)"
+  tests: [tests/geometry/test_shapes.py]
+- name: revolution-simpson-moment
+  file: slosh_cli/geometry/revolution.py
+  original: "mom = np.pi * np.sum(w * (z0 * r2[0] + 4 * zm * r2[1] + z1 * r2[2]))"
+  replacement: "mom = np.pi * np.sum(w * (z0 * r2[0] + 4 * zm * r2[1] + z0 * r2[2]))"
+  physics: "vertical moment π ∫ z r² dz of a tank of revolution (the liquid's centre of gravity)"
+  tests: [tests/geometry/test_shapes.py]
+- name: circle-segment-moment
+  file: slosh_cli/geometry/section.py
+  original: "return -(2.0 / 3.0) * (R * R - x * x) ** 1.5"
+  replacement: "return -(1.0 / 3.0) * (R * R - x * x) ** 1.5"
+  physics: "first moment ∫ y dA = −(2/3)(R² − x²)^{3/2} of a circular segment (the horizontal cylinder's centre of gravity)"
+  tests: [tests/geometry/test_shapes.py]
