@@ -4,12 +4,12 @@
 The compiled kernels (:mod:`slosh_cli.kernels.compiled`, :mod:`~slosh_cli.kernels.alloc_lp`,
 :mod:`~slosh_cli.kernels.nonlinear_tank`, :mod:`~slosh_cli.kernels.nonlinear_coupled`) are kept
 by numba on disk (``cache=True``, in the folder :mod:`slosh_cli.kernels.jit_cache` names by
-their sources). On a fresh
-checkout that cache is empty, and processes started at once — the test suite's workers, the
-command-line runs its tests start — each compile the same kernels at the same time (minutes of
-CPU each). :func:`warm` runs a few tiny cases, a handful of steps each, through the same entry
-point as ``slosh run`` (:func:`slosh_cli.runs.run`), so that every kernel is compiled with the
-argument types the runs use and written to the cache once; later processes load it.
+their sources). On a fresh checkout that cache is empty, and processes started at once — the
+test suite's workers, the command-line runs its tests start — each compile the same kernels at
+the same time (minutes of CPU each). :func:`warm` runs a few tiny cases, a handful of steps
+each, through the same entry point as ``slosh run`` (:func:`slosh_cli.runs.run`), so that every
+kernel is compiled with the argument types the runs use and written to the cache once; later
+processes load it.
 
 The cases cover the kernels' signatures: the coupled step of a linear tank (the trapezoidal
 vessel step, ``simulation.integrator: auto`` with tanks), the ship alone under DP with its

@@ -178,9 +178,9 @@ def equilibrium(surface: HullSurface, mass: float, cog_keel, rho: float, *, tol:
     side = math.copysign(1.0, cog_keel[1]) if cog_keel[1] != 0 else 1.0
     starts += [np.array([T0, side * a, 0.0]) for a in (0.3, 0.6, -0.3)]
     best = None
-    for q0 in starts:
-        from scipy.optimize import root  # here: scipy.optimize is 0.2-0.3 s of every start
+    from scipy.optimize import root  # here: scipy.optimize is 0.2-0.3 s of every start
 
+    for q0 in starts:
         sol = root(residual, q0, method="hybr", options={"xtol": 1e-13})
         if not np.all(np.abs(residual(sol.x)) < tol * size):
             continue
