@@ -63,15 +63,26 @@ def plot_motions(t, eta, path, *, eta_lf=None, title: str = "") -> Path:
 
 def welch_omega(t, y, nperseg: int | None = None):
     """One-sided Welch spectrum of ``y`` sampled at ``t`` (uniform) as (ω [rad/s],
-    S(ω) [units² s/rad]); S(ω) = S(f)/(2π)."""
-    from scipy.signal import welch
+    S(ω) [units² s/rad]); S(ω) = S(f)/(2π), so that ∫ S dω is the variance of ``y``.
+
+    Welch (1967): segments of ``nperseg`` samples (default the largest power of two ≤ n/2,
+    at least 16), half overlapping, each with its mean removed and a periodic Hann window,
+    their periodograms averaged — ``scipy.signal.welch``'s defaults, computed by matplotlib's
+    ``mlab.psd`` (the same to round-off, tests/plots/test_vessel.py): a plot then needs no
+    ``scipy.signal``, whose import is ≈ 2 s of every ``slosh plot`` of a ship."""
+    from matplotlib import mlab
 
     y = np.asarray(y, float)
     n = y.size
     dt = float(t[1] - t[0])
     if nperseg is None:
-        nperseg = min(n, 2 ** int(math.log2(max(n // 2, 16))))
-    f, s = welch(y, fs=1.0 / dt, nperseg=min(nperseg, n), detrend="constant")
+        nperseg = 2 ** int(math.log2(max(n // 2, 16)))
+    nperseg = min(nperseg, n)
+    window = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(nperseg) / nperseg)
+    s, f = mlab.psd(
+        y, NFFT=nperseg, Fs=1.0 / dt, detrend="mean", window=window,
+        noverlap=nperseg // 2, sides="onesided", scale_by_freq=True,
+    )  # fmt: skip
     return 2 * math.pi * f, s / (2 * math.pi)
 
 

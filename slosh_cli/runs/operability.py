@@ -29,7 +29,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.integrate import trapezoid
 
 from slosh_cli.config import read_yaml, validate
 from slosh_cli.config.operability import Operability
@@ -169,8 +168,8 @@ def assess(
     hs_lim = np.full((nc, nb, nt), np.inf)
     for c, cr in enumerate(criteria):
         H2 = np.abs(cr.H) ** 2  # (ω, β)
-        m0 = trapezoid(H2[None, :, :] * S1[:, :, None], w, axis=1).T  # (β, t)
-        m2 = trapezoid((H2 * w[:, None] ** 2)[None] * S1[:, :, None], w, axis=1).T
+        m0 = np.trapezoid(H2[None, :, :] * S1[:, :, None], w, axis=1).T  # (β, t)
+        m2 = np.trapezoid((H2 * w[:, None] ** 2)[None] * S1[:, :, None], w, axis=1).T
         sig = np.sqrt(m0)
         T = 2 * np.pi * np.sqrt(m0 / np.where(m2 > 0, m2, np.inf))
         sigma1[c], tzr[c] = sig, T

@@ -29,7 +29,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import trapezoid
 
 from slosh_cli.environment.current import current_load, relative_velocity
 from slosh_cli.environment.spectra import jonswap
@@ -82,7 +81,7 @@ def mean_drift_load(db, hs: float, tp: float, beta: float, n: int = 400) -> np.n
     w = np.linspace(float(db.omega[0]), float(db.omega[-1]), n)
     D = drift_transfer(db, w, np.full(n, beta))
     S = jonswap(w, hs, tp, GAMMA)
-    return 2.0 * trapezoid(S[:, None] * D, w, axis=0)
+    return 2.0 * np.trapezoid(S[:, None] * D, w, axis=0)
 
 
 @dataclass(frozen=True)
