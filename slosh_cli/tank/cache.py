@@ -8,13 +8,13 @@ matrices and the output operators. A sweep over sea states, headings, seeds, thr
 ship builds the same tank again and again, so the result is kept on disk, keyed by a hash of
 exactly what it is computed from:
 
-* the FE model (K, M, B, the free-surface DOFs, ρ, g, c, the harmonic) and the structured-grid
-  ordering, by content: any change of geometry, fill, mesh or liquid — or of the code that
-  assembles them — changes the key;
+* the FE model (K, M, B, the free-surface DOFs and their (x, y), ρ, g, c, the harmonic) and the
+  structured-grid ordering, by content: any change of geometry, fill, mesh or liquid — or of
+  the code that assembles them — changes the key;
 * every output operator (the probes, wall probes and wall sections are in them);
 * the condensation method and the source of the modules that compute the model
-  (:mod:`slosh_cli.tank.modal`, :mod:`slosh_cli.fem.linalg`), so a change of the algorithm never
-  reads an old entry.
+  (:mod:`slosh_cli.tank.modal`, :mod:`slosh_cli.fem.linalg`, :mod:`slosh_cli.fem.symmetry`), so
+  a change of the algorithm never reads an old entry.
 
 A run keeps, beside the full model, the model without its unforced modes
 (:func:`slosh_cli.tank.modal.drop_unforced`; key: the full model's, the tank size and the initial
@@ -53,7 +53,7 @@ import scipy.sparse as sp
 
 # the assembly and the modal reduction by their modules (the tests replace them there; their
 # sources are part of the cache keys)
-from slosh_cli.fem import assembly, axisym, fe_model, linalg
+from slosh_cli.fem import assembly, axisym, fe_model, linalg, symmetry
 from slosh_cli.fem.fe_model import FEModel
 from slosh_cli.tank import modal
 from slosh_cli.tank.modal import ModalModel, Projection
@@ -75,7 +75,7 @@ def cache_dir() -> Path | None:
 def _source_fingerprint() -> bytes:
 
     h = hashlib.blake2b(digest_size=16)
-    for mod in (modal, linalg):
+    for mod in (modal, linalg, symmetry):
         h.update(Path(mod.__file__).read_bytes())
     return h.digest()
 
@@ -112,6 +112,7 @@ def key_of(fe: FEModel, grid, ops: dict, method: str) -> str:
     for C in (fe.K, fe.M, fe.B):
         _feed_matrix(h, C)
     _feed_array(h, np.asarray(fe.fs, dtype=np.int64))
+    _feed_array(h, np.asarray(fe.fs_xy, dtype=float))  # the symmetry classes of the eigensolve
     _feed_array(h, np.zeros(0) if grid is None else np.asarray(grid))
     for k in sorted(ops, key=repr):
         h.update(repr(k).encode())

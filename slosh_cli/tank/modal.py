@@ -19,11 +19,12 @@ a dense n_s × n_s symmetric positive semi-definite system (the Schur complement
 Newmark (β, γ) on the full system is Newmark on this system, with the same p_s history: the
 Newmark predictor and corrector are linear in (p, ṗ, p̈) and the massless rows are solved exactly.
 
-Diagonalise: K̃ Φ = M_ss Φ Λ with Φᵀ M_ss Φ = I (all n_s modes, dense ``eigh``). With p_s = Φ η,
-η̈_k + λ_k η_k = f_k, f = Γ q, Γ = Φᵀ B̃ (n_s × 6). Because p_s ↦ η is a fixed linear change of
-variables and Newmark is linear, Newmark applied mode by mode gives exactly Φ⁻¹ of Newmark on the
-condensed system (Bathe 1996, *Finite Element Procedures*, §9.2.4 Newmark, §9.3 mode
-superposition): keeping ALL modes reproduces the direct sparse solver to round-off.
+Diagonalise: K̃ Φ = M_ss Φ Λ with Φᵀ M_ss Φ = I (all n_s modes, dense ``eigh``; of a
+mirror-symmetric mesh one ``eigh`` per symmetry class, :mod:`slosh_cli.fem.symmetry`). With
+p_s = Φ η, η̈_k + λ_k η_k = f_k, f = Γ q, Γ = Φᵀ B̃ (n_s × 6). Because p_s ↦ η is a fixed linear
+change of variables and Newmark is linear, Newmark applied mode by mode gives exactly Φ⁻¹ of
+Newmark on the condensed system (Bathe 1996, *Finite Element Procedures*, §9.2.4 Newmark, §9.3
+mode superposition): keeping ALL modes reproduces the direct sparse solver to round-off.
 
 Zero mode. For a 3D model or the harmonic m = 0, K 1 = 0, hence K̃ 1_s = 0: one mode is the
 constant, λ = 0. Rigid forcing does not excite it: 1_sᵀ B̃ q = 1ᵀ B q = ΣF = 0 (∮ a_eff·n dΓ = 0).
@@ -63,13 +64,13 @@ from collections.abc import Hashable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg as sl
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from slosh_cli.fem.fe_model import FEModel
 from slosh_cli.fem.linalg import Factor, nested_dissection, trailing_block
+from slosh_cli.fem.symmetry import symmetric_eigh
 
 #: σ = SIGMA_REL · mean(diag K_ss) / mean(diag M_ss): the shift of the trailing-block factor.
 SIGMA_REL = 1e-2
@@ -315,14 +316,7 @@ def build_modal(
     timings["condensation_s"] = t1 - t0
     M = sp.csr_matrix(fe.M)
     m_ss = M[s][:, s].tocsr()
-    lam, phi = sl.eigh(
-        Kt,
-        m_ss.toarray(),
-        driver="gvd",
-        overwrite_a=True,
-        overwrite_b=True,
-        check_finite=False,
-    )
+    lam, phi, _ = symmetric_eigh(Kt, m_ss.toarray(), fe.fs_xy)
     del Kt
     t2 = time.perf_counter()
     timings["eigen_s"] = t2 - t1

@@ -1,0 +1,132 @@
+"""The dense symmetric pencil of a mirror-symmetric mesh, split by its symmetry (docs/design.md §4).
+
+A tank whose mesh is its own mirror image in the plane x = 0 and/or y = 0 (a box, a prismatic
+section, every structured mesh of them) has a condensed stiffness K̃ and free-surface mass M that
+commute with each reflection's permutation P of the free-surface nodes: P K̃ Pᵀ = K̃, P M Pᵀ = M.
+The reflections generate an abelian group G (of order 2 or 4) whose irreducible representations
+are its characters χ (a sign per reflection). The vectors
+
+    v_i^χ = Σ_{g ∈ G} χ(g) e_{g(i)},   i the first node of each orbit of G,
+
+the non-zero ones normalised, are an orthonormal basis Q = [Q_χ] of ℝⁿ (each orbit's span holds
+each character at most once), and Qᵀ K̃ Q, Qᵀ M Q are block diagonal, one block per χ (Schur's
+lemma; Bossavit 1986, "Symmetry, groups, and boundary value problems", Comput. Methods Appl.
+Mech. Eng. 56:167–215). The pencil's eigenpairs are those of the blocks, φ = Q_χ y: the same
+eigenvalues, and eigenvectors each even or odd in x and y. With two reflections the dense
+eigensolver's work (∝ n³) falls to 4 (n/4)³ = n³/16: on the paper's tank (1 785 free-surface
+nodes at 50 % fill) 7.1 s → 0.6 s.
+
+Nothing is assumed: a reflection is used only when it maps the free-surface nodes onto
+themselves (their (x, y) to ``REL_TOL`` of the tank's size) and both matrices commute with its
+permutation to ``COMMUTE_TOL`` of their largest entry (the round-off of an assembly and of a
+factor computed in orderings that are not symmetric); otherwise the whole pencil is solved at once.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sl
+
+#: Two nodes coincide when their coordinates agree to this fraction of the largest |x|, |y|.
+REL_TOL = 1e-9
+#: A matrix commutes with a permutation when max |P A Pᵀ − A| ≤ COMMUTE_TOL · max |A| (the
+#: paper tank's condensed K̃ and M: 3e-15 to 2.4e-14).
+COMMUTE_TOL = 1e-10
+
+
+def reflections(xy: np.ndarray) -> list[np.ndarray]:
+    """The permutations (``perm[i]``: the node at the mirror image of node i) of the reflections
+    x → −x and y → −y that map the points ``xy`` (n × 2) [m] onto themselves; a reflection that
+    fixes every point (all y = 0) is left out, and so is one that maps a point off the set."""
+    xy = np.asarray(xy, dtype=float)
+    n = len(xy)
+    if n == 0 or xy.ndim != 2 or xy.shape[1] != 2:
+        return []
+    scale = max(float(np.abs(xy).max()), 1e-300)
+    key = np.rint(xy / (REL_TOL * scale)).astype(np.int64)
+    out = []
+    for axis in (0, 1):
+        image = key.copy()
+        image[:, axis] = -image[:, axis]
+        if np.array_equal(image, key):
+            continue  # every point on the mirror plane: nothing to split
+        _, inv = np.unique(np.vstack([key, image]), axis=0, return_inverse=True)
+        inv = inv.ravel()
+        own, mirrored = inv[:n], inv[n:]
+        if np.unique(own).size != n:
+            continue  # two points at one place: not a set of distinct nodes
+        node = np.full(int(inv.max()) + 1, -1)
+        node[own] = np.arange(n)
+        perm = node[mirrored]
+        if np.all(perm >= 0):
+            out.append(perm)
+    return out
+
+
+def commutes(A: np.ndarray, perm: np.ndarray) -> bool:
+    """Whether the dense symmetric ``A`` is unchanged by the permutation ``perm`` of its rows and
+    columns (to ``COMMUTE_TOL`` of its largest entry)."""
+    big = float(np.abs(A).max(initial=0.0))
+    return bool(np.abs(A[np.ix_(perm, perm)] - A).max(initial=0.0) <= COMMUTE_TOL * big)
+
+
+def symmetry_basis(perms: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The basis Q_χ of each character χ of the group of the commuting involutions ``perms``
+    (module docstring), each as (idx, coef) of shape (n_χ, |G|): column j of Q_χ is
+    Σ_g coef[j, g] e_{idx[j, g]}. Characters without a vector are left out."""
+    n = len(perms[0])
+    elements = [np.arange(n)]  # the group: products of the reflections
+    signs = [np.zeros(len(perms), dtype=bool)]  # which reflections each element holds
+    for k, p in enumerate(perms):
+        elements += [p[e] for e in elements]
+        signs += [s | (np.arange(len(perms)) == k) for s in signs]
+    images = np.stack(elements, axis=1)  # (n, |G|): g(i)
+    first = np.nonzero(images.min(axis=1) == np.arange(n))[0]  # the first node of each orbit
+    idx = images[first]
+    same = idx[:, :, None] == idx[:, None, :]
+    out = []
+    for chi in range(2 ** len(perms)):
+        flip = np.array([(chi >> k) & 1 for k in range(len(perms))], dtype=bool)
+        char = np.array([-1.0 if np.count_nonzero(s & flip) % 2 else 1.0 for s in signs])
+        norm2 = np.einsum("g,h,jgh->j", char, char, same)
+        keep = norm2 > 0.5  # an integer: 0 where the character cancels on the orbit
+        if keep.any():
+            out.append((idx[keep], char[None, :] / np.sqrt(norm2[keep])[:, None]))
+    return out
+
+
+def _project(A: np.ndarray, idx: np.ndarray, coef: np.ndarray) -> np.ndarray:
+    """Q_χᵀ A Q_χ of a dense ``A`` that commutes with the group: with coef[j, g] = χ(g) a_j and
+    A[g(i), h(k)] = A[i, (g h)(k)] (each g its own inverse), the double sum over the group is
+    |G| a_j Σ_u A[i_j, u(i_k)] coef[k, u] — |G| gathers of the orbits' rows of A."""
+    rows = A[idx[:, 0]]  # the first node of each orbit: the identity's image
+    block = sum(rows[:, idx[:, u]] * coef[:, u] for u in range(idx.shape[1]))
+    return idx.shape[1] * coef[:, :1] * block
+
+
+def symmetric_eigh(A: np.ndarray, B: np.ndarray, xy: np.ndarray):
+    """All eigenpairs of the symmetric pencil A φ = λ B φ (``B`` positive definite; both dense,
+    their rows the points ``xy``), λ ascending, Φᵀ B Φ = I — by blocks when the points and
+    both matrices are mirror-symmetric (module docstring), else by one ``eigh``. Returns
+    (λ, Φ, number of blocks)."""
+    perms = [p for p in reflections(xy) if commutes(A, p) and commutes(B, p)]
+    if not perms:
+        lam, phi = sl.eigh(A, B, driver="gvd", check_finite=False)
+        return lam, phi, 1
+    basis = symmetry_basis(perms)
+    n = A.shape[0]
+    if sum(len(idx) for idx, _ in basis) != n:  # pragma: no cover - an orbit theorem
+        lam, phi = sl.eigh(A, B, driver="gvd", check_finite=False)
+        return lam, phi, 1
+    lams, phis = [], []
+    for idx, coef in basis:
+        Ab, Bb = _project(A, idx, coef), _project(B, idx, coef)
+        lb, y = sl.eigh(0.5 * (Ab + Ab.T), 0.5 * (Bb + Bb.T), driver="gvd", check_finite=False)
+        phi = np.zeros((n, len(lb)))
+        for g in range(idx.shape[1]):  # a fixed g maps distinct orbits to distinct nodes
+            phi[idx[:, g]] += coef[:, g, None] * y
+        lams.append(lb)
+        phis.append(phi)
+    lam = np.concatenate(lams)
+    order = np.argsort(lam, kind="stable")
+    return lam[order], np.concatenate(phis, axis=1)[:, order], len(basis)
