@@ -43,7 +43,7 @@ NOT_RUN = {
 #: runs of more than ~10 s on the reference machine: marked slow (`make test` runs them, the
 #: quick suite does not)
 SLOW = {
-    "hulls/box_barge.yaml",  # BEM: 6 frequencies x 5 headings, 0.5 m panels
+    "hulls/box_barge.yaml",  # BEM: 2 frequencies x 5 headings, 0.5 m panels
     "paper_rect_sway_near.yaml",  # the paper tank's default mesh, all free-surface modes
     "paper_rect_sway_away.yaml",
 }
@@ -151,13 +151,18 @@ def test_every_hull_builds(path, tmp_path):
     """A small hull: the BEM database is built and its hydrostatics match the closed form of a
     box barge (∇ = L B T, C33 = ρ g L B, GM = KB + BM − KG with KB = T/2, BM = B²/(12 T);
     inscribed panels of a box are exact, tolerance 1e-6 on ∇ and C33 and 1e-3 m on GM), the heave
-    added mass and damping are positive and every coefficient is finite."""
+    added mass and damping are positive and every coefficient is finite. At the two ends of the
+    file's frequency grid only: the checks hold at each frequency alone, and the BEM's cost is
+    per frequency (6 → 2: 25 s → 12 s; the BEM against published values: test_hemisphere.py)."""
     pytest.importorskip("capytaine")
     from slosh_cli.vessel.hydro.build import build
     from slosh_cli.vessel.hydro.database import read_database
+    from slosh_cli.vessel.hydro.schema import Frequencies
 
     hull, _ = load_hull(path)
-    out, computed = build(path, tmp_path / "db.h5")
+    ends = hull.frequencies.array()[[0, -1]]
+    hull = hull.model_copy(update={"frequencies": Frequencies(values=sorted(set(ends)))})
+    out, computed = build(path, tmp_path / "db.h5", hull=hull)
     assert computed
     db = read_database(out)
     for name in ("added_mass", "radiation_damping", "excitation_force", "motion_rao"):
