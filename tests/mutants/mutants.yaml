@@ -639,14 +639,14 @@
 # ------------------------------------------------------------------ DP capability (issue 26)
 - name: capability-drift-factor
   file: slosh_cli/vessel/capability.py
-  original: "return 2.0 * trapezoid(S[:, None] * D, w, axis=0)"
-  replacement: "return 1.0 * trapezoid(S[:, None] * D, w, axis=0)"
+  original: "return 2.0 * np.trapezoid(S[:, None] * D, w, axis=0)"
+  replacement: "return 1.0 * np.trapezoid(S[:, None] * D, w, axis=0)"
   physics: "the factor 2 of the mean drift 2∫S(ω)D(ω)dω of a sea (a_j² = 2 S Δω; Faltinsen 1990 §5.6)"
   tests: [tests/vessel/test_capability.py]
 - name: capability-drift-sign
   file: slosh_cli/vessel/capability.py
-  original: "return 2.0 * trapezoid(S[:, None] * D, w, axis=0)"
-  replacement: "return -2.0 * trapezoid(S[:, None] * D, w, axis=0)"
+  original: "return 2.0 * np.trapezoid(S[:, None] * D, w, axis=0)"
+  replacement: "return -2.0 * np.trapezoid(S[:, None] * D, w, axis=0)"
   physics: "the sign of the mean drift load in the static balance"
   tests: [tests/vessel/test_capability.py]
 - name: free-surface-gm-loss-axis
