@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg as sl
+import scipy.sparse as sp
 
 #: Two nodes coincide when their coordinates agree to this fraction of the largest |x|, |y|.
 REL_TOL = 1e-9
@@ -50,17 +51,61 @@ def reflections(xy: np.ndarray) -> list[np.ndarray]:
         image[:, axis] = -image[:, axis]
         if np.array_equal(image, key):
             continue  # every point on the mirror plane: nothing to split
-        _, inv = np.unique(np.vstack([key, image]), axis=0, return_inverse=True)
-        inv = inv.ravel()
-        own, mirrored = inv[:n], inv[n:]
-        if np.unique(own).size != n:
-            continue  # two points at one place: not a set of distinct nodes
-        node = np.full(int(inv.max()) + 1, -1)
-        node[own] = np.arange(n)
-        perm = node[mirrored]
-        if np.all(perm >= 0):
+        perm = _lookup(key, image)  # None: a point off the set, or two points at one place
+        if perm is not None:
             out.append(perm)
     return out
+
+
+def grid_reflections(grid: np.ndarray, axes=(0, 1)) -> list[np.ndarray]:
+    """Candidate permutations of the nodes of a structured grid (``grid``: n × d integer indices)
+    that mirror it along each of ``axes`` (index k → lo + hi − k): those that map the nodes
+    onto themselves. Whether a matrix is symmetric under one is for :func:`sparse_commutes`."""
+    grid = np.asarray(grid)
+    n = len(grid)
+    if n == 0 or grid.ndim != 2:
+        return []
+    key = grid.astype(np.int64)
+    out = []
+    for axis in axes:
+        if axis >= key.shape[1]:
+            continue
+        image = key.copy()
+        image[:, axis] = key[:, axis].min() + key[:, axis].max() - key[:, axis]
+        perm = _lookup(key, image)
+        if perm is not None and not np.array_equal(perm, np.arange(n)):
+            out.append(perm)
+    return out
+
+
+def _lookup(key: np.ndarray, image: np.ndarray) -> np.ndarray | None:
+    """perm with key[perm[i]] = image[i] for every i, or None when an image is not a key (or two
+    keys coincide)."""
+    n = len(key)
+    _, inv = np.unique(np.vstack([key, image]), axis=0, return_inverse=True)
+    inv = inv.ravel()
+    own, mirrored = inv[:n], inv[n:]
+    if np.unique(own).size != n:
+        return None
+    node = np.full(int(inv.max()) + 1, -1)
+    node[own] = np.arange(n)
+    perm = node[mirrored]
+    return perm if np.all(perm >= 0) else None
+
+
+def sparse_commutes(A, perm: np.ndarray) -> bool:
+    """Whether the sparse ``A`` is unchanged by the permutation ``perm`` of its rows and columns
+    (to ``COMMUTE_TOL`` of its largest entry)."""
+    A = A.tocsr()
+    big = float(abs(A).max()) if A.nnz else 0.0
+    D = A[perm][:, perm] - A
+    return bool((abs(D).max() if D.nnz else 0.0) <= COMMUTE_TOL * big)
+
+
+def basis_matrix(idx: np.ndarray, coef: np.ndarray, n: int):
+    """Q_χ (n × n_χ, sparse CSC) of one character's (idx, coef) (:func:`symmetry_basis`)."""
+    cols = np.repeat(np.arange(len(idx)), idx.shape[1])
+    return sp.csc_matrix((coef.ravel(), (idx.ravel(), cols)), shape=(n, len(idx)))
 
 
 def commutes(A: np.ndarray, perm: np.ndarray) -> bool:

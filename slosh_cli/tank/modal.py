@@ -70,7 +70,13 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from slosh_cli.fem.fe_model import FEModel
 from slosh_cli.fem.linalg import Factor, nested_dissection, trailing_block
-from slosh_cli.fem.symmetry import symmetric_eigh
+from slosh_cli.fem.symmetry import (
+    basis_matrix,
+    grid_reflections,
+    sparse_commutes,
+    symmetric_eigh,
+    symmetry_basis,
+)
 
 #: σ = SIGMA_REL · mean(diag K_ss) / mean(diag M_ss): the shift of the trailing-block factor.
 SIGMA_REL = 1e-2
@@ -245,6 +251,85 @@ class _Trailing:
         return -(Zs.T @ self.S), Zi.T @ self.B_i + Zs.T @ (self.B_s - self.Bt)
 
 
+def _mirror_permutations(fe: FEModel, s: np.ndarray, grid) -> list[np.ndarray]:
+    """The mirror permutations of the DOFs along the structured grid's first two axes
+    (:func:`slosh_cli.fem.symmetry.grid_reflections`) that map the free surface onto itself and
+    leave K and M unchanged (to round-off): the reflections x → −x, y → −y of a box or prismatic
+    mesh. Empty without a grid or for a mesh that is not symmetric."""
+    if grid is None or len(grid) != fe.n:
+        return []
+    on_surface = np.zeros(fe.n, dtype=bool)
+    on_surface[s] = True
+    return [
+        p
+        for p in grid_reflections(np.asarray(grid))
+        if np.array_equal(on_surface[p], on_surface)
+        and sparse_commutes(fe.K, p)
+        and sparse_commutes(fe.M, p)
+    ]
+
+
+class _Symmetric:
+    """The Schur complement of a mirror-symmetric FE model one symmetry class at a time.
+
+    In the orthonormal basis Q = [Q_χ] of the characters of the group of the mirror permutations
+    (:func:`slosh_cli.fem.symmetry.symmetry_basis`; interior orbits to interior DOFs, surface
+    orbits to surface DOFs), K, M are block diagonal: K̃ = Σ_χ Q_χ,s K̃_χ Q_χ,sᵀ with K̃_χ the
+    Schur complement of Q_χᵀ K Q_χ, and K_ii⁻¹ = Σ_χ Q_χ,i K_χ,ii⁻¹ Q_χ,iᵀ. Each class is
+    condensed by :class:`_Trailing` (its grid: the orbits' smallest indices, a quarter of the
+    mesh for two mirrors); the same :attr:`Kt`, :attr:`Bt` and :meth:`interior` to round-off, for
+    a factor of each quarter instead of one of the whole (tests/tank/test_modal.py)."""
+
+    def __init__(self, fe: FEModel, s, i, grid, perms):
+        n, ns = fe.n, len(s)
+        K, M, B = sp.csr_matrix(fe.K), sp.csr_matrix(fe.M), np.asarray(fe.B, dtype=float)
+        on_surface = np.zeros(n, dtype=bool)
+        on_surface[s] = True
+        grid = np.asarray(grid)
+        self.s, self.i, self.n = s, i, n
+        self.Kt = np.zeros((ns, ns))
+        self.Bt = np.zeros((ns, B.shape[1]))
+        self.parts = []
+        for idx, coef in symmetry_basis(perms):
+            Q = basis_matrix(idx, coef, n)
+            surf = on_surface[idx[:, 0]]
+            sc, ic = np.nonzero(surf)[0], np.nonzero(~surf)[0]
+            part = _Trailing(
+                _Pencil(K=(Q.T @ K @ Q).tocsr(), M=(Q.T @ M @ Q).tocsr(), B=Q.T @ B, n=len(idx)),
+                sc, ic, grid[idx].min(axis=1),
+            )  # fmt: skip
+            Qs = Q[s][:, sc].tocsr()  # the class's surface columns, rows in ``s`` order
+            self.Kt += Qs @ (Qs @ part.Kt).T
+            self.Bt += Qs @ part.Bt
+            self.parts.append((Q[i].tocsc(), Qs, part))
+        self.Kt = 0.5 * (self.Kt + self.Kt.T)
+
+    def interior(self, C_i: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`_Trailing.interior` summed over the classes: C_i Q_χ,i is the class's operator
+        on its interior DOFs."""
+        CY = np.zeros((C_i.shape[0], len(self.s)))
+        CX = np.zeros((C_i.shape[0], self.Bt.shape[1]))
+        for Qi, Qs, part in self.parts:
+            Cc = sp.csr_matrix(C_i @ Qi)[:, part.i]
+            if Cc.nnz == 0:
+                continue
+            cy, cx = part.interior(Cc)
+            CY += (Qs @ cy.T).T
+            CX += cx
+        return CY, CX
+
+
+@dataclass(frozen=True)
+class _Pencil:
+    """The matrices of one symmetry class (the fields of :class:`FEModel` that
+    :class:`_Trailing` reads)."""
+
+    K: sp.csr_matrix
+    M: sp.csr_matrix
+    B: np.ndarray
+    n: int
+
+
 class _Blocks:
     """Reference Schur complement: K_ii⁻¹ K_is by blocks of columns with a factor of K_ii."""
 
@@ -291,8 +376,9 @@ def build_modal(
     t0 = time.perf_counter()
     s, i = _split(fe)
     if method == "trailing":
+        perms = _mirror_permutations(fe, s, grid)
         try:
-            cond = _Trailing(fe, s, i, grid)
+            cond = _Symmetric(fe, s, i, grid, perms) if perms else _Trailing(fe, s, i, grid)
         except np.linalg.LinAlgError:  # pragma: no cover - SPD matrices do not pivot
             cond = _Blocks(fe, s, i, grid)
     elif method == "blocks":
@@ -525,9 +611,16 @@ def truncate(mm: ModalModel, keep) -> ModalModel:
     return _on_modes(mm, keep, ops)
 
 
-def schur_complement(fe: FEModel, grid: np.ndarray | None = None, method: str = "trailing"):
+def schur_complement(
+    fe: FEModel, grid: np.ndarray | None = None, method: str = "trailing", split: bool = True
+):
     """(K̃, B̃): the condensed stiffness (n_s × n_s) and load matrix (n_s × 6) on ``fe.fs``
-    (checks and the speed comparison of the two methods)."""
+    (checks and the speed comparison of the methods). ``split``: the trailing method one
+    symmetry class at a time when the mesh is mirror-symmetric (what :func:`build_modal` does)."""
     s, i = _split(fe)
-    cond = (_Trailing if method == "trailing" else _Blocks)(fe, s, i, grid)
+    perms = _mirror_permutations(fe, s, grid) if method == "trailing" and split else []
+    if perms:
+        cond = _Symmetric(fe, s, i, grid, perms)
+    else:
+        cond = (_Trailing if method == "trailing" else _Blocks)(fe, s, i, grid)
     return cond.Kt, cond.Bt

@@ -32,18 +32,60 @@ def _dense_schur(fe):
     return Kt, Bt
 
 
-@pytest.mark.parametrize("method", ["trailing", "blocks"])
-def test_schur_complement_equals_the_dense_elimination(rect, method):
-    """K̃ = K_ss − K_si K_ii⁻¹ K_is and B̃ = B_s − K_si K_ii⁻¹ B_i by both methods (trailing block of
-    one LU of K + σM, column blocks of K_ii⁻¹) vs dense Gaussian elimination; K̃ 1 = 0 and
-    1ᵀ B̃ = 0 (the constant mode, Σ F = 0)."""
+@pytest.mark.parametrize(
+    ("method", "split"), [("trailing", True), ("trailing", False), ("blocks", False)]
+)
+def test_schur_complement_equals_the_dense_elimination(rect, method, split):
+    """K̃ = K_ss − K_si K_ii⁻¹ K_is and B̃ = B_s − K_si K_ii⁻¹ B_i by every method (trailing block
+    of one LU of K + σM; the same per symmetry class of the mirror-symmetric box; column blocks
+    of K_ii⁻¹) vs dense Gaussian elimination; K̃ 1 = 0 and 1ᵀ B̃ = 0 (the constant mode,
+    Σ F = 0)."""
     fe = rect.fe[None]
-    Kt, Bt = md.schur_complement(fe, rect.mesh.grid[fe.dofs], method)
+    s, _ = md._split(fe)
+    assert len(md._mirror_permutations(fe, s, rect.mesh.grid[fe.dofs])) == 2  # x and y
+    Kt, Bt = md.schur_complement(fe, rect.mesh.grid[fe.dofs], method, split)
     Kd, Bd = _dense_schur(fe)
     assert np.max(np.abs(Kt - Kd)) < 1e-11 * np.max(np.abs(Kd))
     assert np.max(np.abs(Bt - Bd)) < 1e-11 * np.max(np.abs(Bd))
     assert np.max(np.abs(Kt.sum(axis=1))) < 1e-11 * np.max(np.abs(Kd))
     assert np.max(np.abs(Bt.sum(axis=0))) < 1e-11 * np.abs(fe.B).sum()
+
+
+ASYMMETRIC = dict(type="prismatic", length=1.0, section=[[-0.5, 0.0], [0.5, 0.2], [0.5, 1.0],
+                                                       [-0.5, 1.0]])  # fmt: skip
+
+
+def test_consistency_a_tank_symmetric_in_x_alone_is_split_by_x_alone():
+    """A prismatic tank with a sloping bottom (mirror-symmetric in x only): one mirror
+    permutation, and the split condensation equals the whole one (K̃, B̃ and the interior of an
+    operator C_i, rtol 1e-12): a consistency test of two factorizations of one matrix."""
+    model = tank(ASYMMETRIC, 0.5, 0.1)
+    fe = model.fe[None]
+    grid = model.mesh.grid[fe.dofs]
+    s, i = md._split(fe)
+    perms = md._mirror_permutations(fe, s, grid)
+    assert len(perms) == 1
+    xyz = model.mesh.mesh.p.T[fe.dofs]
+    np.testing.assert_allclose(xyz[perms[0]], xyz * [-1.0, 1.0, 1.0], atol=1e-12)
+    whole, split = md._Trailing(fe, s, i, grid), md._Symmetric(fe, s, i, grid, perms)
+    C = sp.random(5, len(i), density=0.05, random_state=2, format="csr")
+    pairs = [(whole.Kt, split.Kt), (whole.Bt, split.Bt)]
+    pairs += list(zip(whole.interior(C), split.interior(C), strict=True))
+    for a, b in pairs:
+        assert np.abs(a - b).max() <= 1e-12 * np.abs(a).max()
+
+
+@pytest.mark.parametrize("matrix", ["K", "M"])
+def test_a_model_whose_matrix_is_not_symmetric_is_condensed_whole(rect, matrix):
+    """The box's K or M changed at one free-surface node by 1e-6 (as a mesh that is not quite
+    symmetric would): neither mirror permutation leaves it unchanged, none is used."""
+    fe = rect.fe[None]
+    A = getattr(fe, matrix).tolil(copy=True)
+    node = fe.fs[1]
+    A[node, node] *= 1 + 1e-6
+    bent = dataclasses.replace(fe, **{matrix: A.tocsr()})
+    s, _ = md._split(bent)
+    assert md._mirror_permutations(bent, s, rect.mesh.grid[fe.dofs]) == []
 
 
 def test_frequencies_are_the_fe_ones_and_near_the_analytic(rect):
