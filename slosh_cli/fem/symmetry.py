@@ -1,4 +1,5 @@
-"""The dense symmetric pencil of a mirror-symmetric mesh, split by its symmetry (docs/design.md §4).
+"""Mirror symmetry of a mesh: its permutations, the basis of its classes, and the dense pencil
+split by them (docs/design.md §4, "Symmetry classes").
 
 A tank whose mesh is its own mirror image in the plane x = 0 and/or y = 0 (a box, a prismatic
 section, every structured mesh of them) has a condensed stiffness K̃ and free-surface mass M that
@@ -20,6 +21,11 @@ Nothing is assumed: a reflection is used only when it maps the free-surface node
 themselves (their (x, y) to ``REL_TOL`` of the tank's size) and both matrices commute with its
 permutation to ``COMMUTE_TOL`` of their largest entry (the round-off of an assembly and of a
 factor computed in orderings that are not symmetric); otherwise the whole pencil is solved at once.
+
+The same basis over all the DOFs of the mesh (the mirrors of its structured grid,
+:func:`grid_reflections`, checked on the sparse K and M by :func:`sparse_commutes`; the classes'
+matrices Q_χᵀ K Q_χ with :func:`basis_matrix`) splits the condensation before it
+(:class:`slosh_cli.tank.modal._Symmetric`).
 """
 
 from __future__ import annotations
