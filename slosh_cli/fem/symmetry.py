@@ -155,12 +155,14 @@ def _project(A: np.ndarray, idx: np.ndarray, coef: np.ndarray) -> np.ndarray:
     return idx.shape[1] * coef[:, :1] * block
 
 
-def symmetric_eigh(A: np.ndarray, B: np.ndarray, xy: np.ndarray):
+def symmetric_eigh(A: np.ndarray, B: np.ndarray, xy: np.ndarray, perms=None):
     """All eigenpairs of the symmetric pencil A φ = λ B φ (``B`` positive definite; both dense,
     their rows the points ``xy``), λ ascending, Φᵀ B Φ = I — by blocks when the points and
-    both matrices are mirror-symmetric (module docstring), else by one ``eigh``. Returns
-    (λ, Φ, number of blocks)."""
-    perms = [p for p in reflections(xy) if commutes(A, p) and commutes(B, p)]
+    both matrices are mirror-symmetric (module docstring), else by one ``eigh``. ``perms``:
+    permutations A and B are already known to commute with (a condensation split by them),
+    used instead of those of ``xy`` and their check. Returns (λ, Φ, number of blocks)."""
+    if perms is None:
+        perms = [p for p in reflections(xy) if commutes(A, p) and commutes(B, p)]
     if not perms:
         lam, phi = sl.eigh(A, B, driver="gvd", check_finite=False)
         return lam, phi, 1

@@ -375,12 +375,17 @@ def build_modal(
     timings = {}
     t0 = time.perf_counter()
     s, i = _split(fe)
+    surface_perms = None
     if method == "trailing":
         perms = _mirror_permutations(fe, s, grid)
         try:
             cond = _Symmetric(fe, s, i, grid, perms) if perms else _Trailing(fe, s, i, grid)
         except np.linalg.LinAlgError:  # pragma: no cover - SPD matrices do not pivot
             cond = _Blocks(fe, s, i, grid)
+        if perms and isinstance(cond, _Symmetric):
+            position = np.full(fe.n, -1)
+            position[s] = np.arange(len(s))
+            surface_perms = [position[p[s]] for p in perms]  # p maps the surface onto itself
     elif method == "blocks":
         cond = _Blocks(fe, s, i, grid)
     else:
@@ -402,7 +407,9 @@ def build_modal(
     timings["condensation_s"] = t1 - t0
     M = sp.csr_matrix(fe.M)
     m_ss = M[s][:, s].tocsr()
-    lam, phi, _ = symmetric_eigh(Kt, m_ss.toarray(), fe.fs_xy)
+    # a split condensation: K̃ assembled from its classes, M_ss checked with M — their surface
+    # permutations need no check of their own
+    lam, phi, _ = symmetric_eigh(Kt, m_ss.toarray(), fe.fs_xy, surface_perms)
     del Kt
     t2 = time.perf_counter()
     timings["eigen_s"] = t2 - t1

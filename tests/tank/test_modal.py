@@ -75,6 +75,28 @@ def test_consistency_a_tank_symmetric_in_x_alone_is_split_by_x_alone():
         assert np.abs(a - b).max() <= 1e-12 * np.abs(a).max()
 
 
+def test_consistency_the_split_modal_model_is_the_whole_pencils(rect):
+    """Consistency test (two solves of one model): the box's modal model, condensed and
+    diagonalised by its symmetry classes, against ``eigh`` of the pencil (K̃, M_ss) condensed by
+    one factor of the whole: the eigenvalues to 1e-11 of the largest, every mode's residual
+    ‖K̃ φ − λ M_ss φ‖ to 1e-9 of ‖K̃ φ‖ + λ‖M_ss φ‖, Φᵀ M_ss Φ = I."""
+    import scipy.linalg as sl
+
+    fe = rect.fe[None]
+    grid = rect.mesh.grid[fe.dofs]
+    mm = md.build_modal(fe, grid)
+    Kt, _ = md.schur_complement(fe, grid, "trailing", split=False)
+    Mss = fe.M[fe.fs][:, fe.fs].toarray()
+    lam = sl.eigh(Kt, Mss, eigvals_only=True)
+    lam[np.abs(lam) < md.ZERO_TOL * lam.max()] = 0.0
+    np.testing.assert_allclose(mm.omega2, lam, rtol=0, atol=1e-11 * lam.max())
+    KP, MP = Kt @ mm.phi, Mss @ mm.phi
+    res = np.linalg.norm(KP - MP * mm.omega2, axis=0)
+    scale = np.linalg.norm(KP, axis=0) + mm.omega2 * np.linalg.norm(MP, axis=0)
+    assert np.all(res[~mm.zero] <= 1e-9 * scale[~mm.zero])
+    np.testing.assert_allclose(mm.phi.T @ MP, np.eye(mm.n_modes), atol=1e-10)
+
+
 @pytest.mark.parametrize("matrix", ["K", "M"])
 def test_a_model_whose_matrix_is_not_symmetric_is_condensed_whole(rect, matrix):
     """The box's K or M changed at one free-surface node by 1e-6 (as a mesh that is not quite
