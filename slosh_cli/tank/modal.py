@@ -286,7 +286,7 @@ class _Symmetric:
         on_surface = np.zeros(n, dtype=bool)
         on_surface[s] = True
         grid = np.asarray(grid)
-        self.s, self.i, self.n = s, i, n
+        self.s = s
         self.Kt = np.zeros((ns, ns))
         self.Bt = np.zeros((ns, B.shape[1]))
         self.parts = []
