@@ -269,6 +269,13 @@ def _mirror_permutations(fe: FEModel, s: np.ndarray, grid) -> list[np.ndarray]:
     ]
 
 
+def _trailing(fe: FEModel, s, i, grid):
+    """The trailing-block condensation: by symmetry classes when the mesh has mirrors
+    (:func:`_mirror_permutations`), else of the whole."""
+    perms = _mirror_permutations(fe, s, grid)
+    return _Symmetric(fe, s, i, grid, perms) if perms else _Trailing(fe, s, i, grid)
+
+
 class _Symmetric:
     """The Schur complement of a mirror-symmetric FE model one symmetry class at a time.
 
@@ -303,6 +310,12 @@ class _Symmetric:
             self.Bt += Qs @ part.Bt
             self.parts.append((Q[i].tocsc(), Qs, part))
         self.Kt = 0.5 * (self.Kt + self.Kt.T)
+        # the mirrors on the free surface (positions in ``s``; each maps the surface onto
+        # itself): K̃ is assembled from its classes and M was checked whole, so the eigensolve
+        # splits by them without a check of its own
+        position = np.full(n, -1)
+        position[s] = np.arange(ns)
+        self.surface_perms = [position[p[s]] for p in perms]
 
     def interior(self, C_i: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`_Trailing.interior` summed over the classes: C_i Q_χ,i is the class's operator
@@ -375,21 +388,16 @@ def build_modal(
     timings = {}
     t0 = time.perf_counter()
     s, i = _split(fe)
-    surface_perms = None
     if method == "trailing":
-        perms = _mirror_permutations(fe, s, grid)
         try:
-            cond = _Symmetric(fe, s, i, grid, perms) if perms else _Trailing(fe, s, i, grid)
+            cond = _trailing(fe, s, i, grid)
         except np.linalg.LinAlgError:  # pragma: no cover - SPD matrices do not pivot
             cond = _Blocks(fe, s, i, grid)
-        if perms and isinstance(cond, _Symmetric):
-            position = np.full(fe.n, -1)
-            position[s] = np.arange(len(s))
-            surface_perms = [position[p[s]] for p in perms]  # p maps the surface onto itself
     elif method == "blocks":
         cond = _Blocks(fe, s, i, grid)
     else:
         raise ValueError(f"unknown condensation method {method!r}")
+    surface_perms = getattr(cond, "surface_perms", None)
     # the interior parts of the outputs need the factor: C_s − C_i K_ii⁻¹ K_is, C_i K_ii⁻¹ B_i
     reduced = {}
     for key, C in (ops or {}).items():
@@ -407,8 +415,6 @@ def build_modal(
     timings["condensation_s"] = t1 - t0
     M = sp.csr_matrix(fe.M)
     m_ss = M[s][:, s].tocsr()
-    # a split condensation: K̃ assembled from its classes, M_ss checked with M — their surface
-    # permutations need no check of their own
     lam, phi, _ = symmetric_eigh(Kt, m_ss.toarray(), fe.fs_xy, surface_perms)
     del Kt
     t2 = time.perf_counter()
@@ -625,9 +631,8 @@ def schur_complement(
     (checks and the speed comparison of the methods). ``split``: the trailing method one
     symmetry class at a time when the mesh is mirror-symmetric (what :func:`build_modal` does)."""
     s, i = _split(fe)
-    perms = _mirror_permutations(fe, s, grid) if method == "trailing" and split else []
-    if perms:
-        cond = _Symmetric(fe, s, i, grid, perms)
+    if method != "trailing":
+        cond = _Blocks(fe, s, i, grid)
     else:
-        cond = (_Trailing if method == "trailing" else _Blocks)(fe, s, i, grid)
+        cond = _trailing(fe, s, i, grid) if split else _Trailing(fe, s, i, grid)
     return cond.Kt, cond.Bt
