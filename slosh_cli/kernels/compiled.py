@@ -211,6 +211,20 @@ def nonlinear_function(p):
 # --------------------------------------------------------------------------- wave loads
 #: steps between two exact evaluations of the wave phasors in :func:`_wave_loads`
 ANCHOR = 64
+#: the largest phase increment |k·Δr| [rad] of one step that :func:`_wave_loads` turns by the
+#: Taylor polynomials of cos and sin to the 14th and 15th order (beyond: ``math.cos``,
+#: ``math.sin`` per component): their remainders, δ¹⁶/16! and δ¹⁷/17!, are below 3e-22 there,
+#: under the rounding of the product itself (2e-16). At Δt = 0.02 s it covers a ship moving at
+#: 0.3 / (k Δt) = 16 m/s in the shortest waves of a table (k = 0.9 rad/m, ω = 3 rad/s).
+TAYLOR_MAX = 0.3
+#: 1/n! of the polynomials above
+C2, C3, C4, C5, C6, C7, C8 = (1.0 / math.factorial(n) for n in range(2, 9))
+C9, C10, C11, C12, C13, C14, C15 = (1.0 / math.factorial(n) for n in range(9, 16))
+#: the components of each direction are padded with zero ones to a multiple of this
+#: (:func:`wave_inputs`): the sums of :func:`_wave_loads` over a group then run in whole SIMD
+#: blocks (4 doubles, unrolled twice), with no scalar remainder loop (30 components per direction
+#: left 6 of them to one: 5 % of the coupled step's time). A zero component adds exact zeros.
+WAVE_PAD = 8
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
@@ -252,12 +266,14 @@ def _wave_loads(t, x, y, psi, gbeta, goff, omega, k, cb, sb, a_re, a_im, grid, F
         for j in range(nw):  # the phase increments −k·Δr, first (cr: work space)
             cr[j] = -k[j] * (dx * cb[j] + dy * sb[j])
             big = max(big, abs(cr[j]))
-        if big < 1e-2:  # Taylor to the 7th order: 1e-2^8/8! < 3e-21; one branch-free sweep
+        if big < TAYLOR_MAX:  # Taylor to the 15th order, one branch-free sweep (TAYLOR_MAX)
             for j in range(nw):
                 dl = cr[j]
                 d2 = dl * dl
-                cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 / 720.0))
-                sd = dl * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)))
+                cd = 1.0 - d2 * (C2 - d2 * (C4 - d2 * (C6 - d2 * (C8 - d2 * (C10 - d2 * (
+                    C12 - d2 * C14))))))  # fmt: skip
+                sd = dl * (1.0 - d2 * (C3 - d2 * (C5 - d2 * (C7 - d2 * (C9 - d2 * (C11 - d2 * (
+                    C13 - d2 * C15)))))))  # fmt: skip
                 er = zc[j] * rc[j] - zs[j] * rs[j]
                 ei = zc[j] * rs[j] + zs[j] * rc[j]
                 zc[j] = er * cd - ei * sd
@@ -332,24 +348,34 @@ def _wave_loads(t, x, y, psi, gbeta, goff, omega, k, cb, sb, a_re, a_im, grid, F
 
 def wave_inputs(waves):
     """The wave table's arrays in the order of :func:`_wave_loads`: components sorted (stably) by
-    direction, the group headings and offsets, the tables as (heading, DOF, component), and the
-    DOFs of the drift sums (those with a coefficient ≠ 0; none when the table has no drift)."""
+    direction, each direction's padded with components of zero amplitude (ω, k, F, D zero too) to
+    a multiple of :data:`WAVE_PAD`, the group headings and offsets, the tables as (heading, DOF,
+    component), and the DOFs of the drift sums (those with a coefficient ≠ 0; none when the table
+    has no drift)."""
     order = np.argsort(waves.beta, kind="stable")
     beta = waves.beta[order]
     starts = np.concatenate(([0], np.nonzero(np.diff(beta))[0] + 1))
-    goff = np.append(starts, beta.size).astype(np.int64)
+    sizes = np.diff(np.append(starts, beta.size))
+    padded = -(-sizes // WAVE_PAD) * WAVE_PAD
+    goff = np.concatenate(([0], np.cumsum(padded))).astype(np.int64)
+    # the padded position of each sorted component: its group's start plus its rank in it
+    at = np.repeat(goff[:-1] - starts, sizes) + np.arange(beta.size)
+
+    def spread(v):  # (…, components) in the sorted order → padded, zeros in the gaps
+        out = np.zeros(v.shape[:-1] + (int(goff[-1]),))
+        out[..., at] = v
+        return np.ascontiguousarray(out)
 
     def table(T):
-        return np.ascontiguousarray(np.transpose(T[:, order, :], (0, 2, 1)))
+        return spread(np.transpose(np.asarray(T)[:, order, :], (0, 2, 1)))
 
     D = table(np.asarray(waves.D, dtype=float))
     ddofs = np.flatnonzero(np.any(D != 0.0, axis=(0, 2))) if waves.drift else []
 
-    return (np.ascontiguousarray(beta[starts]), goff, np.ascontiguousarray(waves.omega[order]),
-            np.ascontiguousarray(waves.k[order]), np.ascontiguousarray(waves.cb[order]),
-            np.ascontiguousarray(waves.sb[order]), np.ascontiguousarray(waves.a.real[order]),
-            np.ascontiguousarray(waves.a.imag[order]), np.ascontiguousarray(waves.grid),
-            table(waves.F.real), table(waves.F.imag), D,
+    return (np.ascontiguousarray(beta[starts]), goff, spread(waves.omega[order]),
+            spread(waves.k[order]), spread(waves.cb[order]), spread(waves.sb[order]),
+            spread(waves.a.real[order]), spread(waves.a.imag[order]),
+            np.ascontiguousarray(waves.grid), table(waves.F.real), table(waves.F.imag), D,
             np.asarray(ddofs, dtype=np.int64))  # fmt: skip
 
 
@@ -491,17 +517,19 @@ def _memory_term(c_, c, x0s, muz, AL, mt):
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def _memory_states(c_, c, x0s, zM, ptr, idx, val):
-    """The memory states at t_{n+1} of column c into ``c_`` (rows 12 …): x_m = z − L y_s,
-    y_s = x_s' + x_s, with L over its pattern (row j: the values ``val[ptr[j]:ptr[j + 1]]``
-    at the columns ``idx[…]``; one per memory state: each pole is driven by one velocity)."""
+def _memory_states(xc, c, x0s, zM, ptr, col, val):
+    """The memory states at t_{n+1} of column c into ``xc[12:]`` (``xc``: the state column, its
+    ship states x_s' at t_{n+1} already in ``xc[:12]``): x_m = z − L y_s, y_s = x_s' + x_s, L by
+    runs of rows (:func:`slosh_cli.kernels.step.memory_deferred`: rows ``ptr[r]`` …
+    ``ptr[r + 1]`` − 1 driven by the ship state ``col[r]``, one entry ``val`` per row), each run
+    one contiguous sweep."""
     zc = zM[c]
-    for j in range(zc.size):
-        s = zc[j]
-        for q in range(ptr[j], ptr[j + 1]):
-            k = idx[q]
-            s -= val[q] * (c_[k, c] + x0s[c, k])
-        c_[12 + j, c] = s
+    xm = xc[12:]
+    for r in range(col.size):
+        k = col[r]
+        y = xc[k] + x0s[c, k]
+        for j in range(ptr[r], ptr[r + 1]):
+            xm[j] = zc[j] - val[j] * y
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
@@ -533,12 +561,12 @@ def _wf_hold_input(wh, x, ut):
 #: ms_*: the trapezoidal step with memory states by block elimination instead of Φ
 #: (:func:`slosh_cli.kernels.step.memory_solve`; ``ms_on`` False: Φ, P, Q), the memory states
 #: made once per step from the ship's (:func:`slosh_cli.kernels.step.memory_deferred`: A_sm L,
-#: L on its pattern, the closure's M_a); wh_on, wh: the WF run's hold H (6 × 12) on its own
+#: L by runs, the closure's M_a); wh_on, wh: the WF run's hold H (6 × 12) on its own
 #: state (:func:`slosh_cli.vessel.dynamics.wf_hold`; ``wh_on`` False: none).
 VesselStep = namedtuple(
     "VesselStep",
     "dt output_every ncol Phi P Q A12 B12 Xg Tg fb Kc Lc Lu prm rtol max_iter "
-    "ms_on ms_Sinv ms_K2 ms_D ms_L ms_hB ms_AL ms_Lptr ms_Lidx ms_Lv ms_Ma wh_on wh",
+    "ms_on ms_Sinv ms_K2 ms_D ms_L ms_hB ms_AL ms_Lptr ms_Lcol ms_Lv ms_Ma wh_on wh",
 )
 #: The vessel's state between calls (updated in place): x (n × ncol), u_n (12 × ncol), the tank
 #: load tT (6 × ncol), the nonlinear input at t_n and t_{n−1}, the LF pose at t_n and t_{n−1},
@@ -603,7 +631,7 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
     # the fast-math flags, the same as when the fields were arguments of their own)
     dt, output_every, ncol, Phi, P, Q, A12, B12, Xg, Tg, fb, Kc, Lc, Lu, prm, rtol = step[:16]
     max_iter, ms_on, ms_Sinv, ms_K2, ms_D, ms_L, ms_hB = step[16:23]
-    ms_AL, ms_Lptr, ms_Lidx, ms_Lv, ms_Ma, wh_on, wh = step[23:]
+    ms_AL, ms_Lptr, ms_Lcol, ms_Lv, ms_Ma, wh_on, wh = step[23:]
     x, u_n, tT, g_n, g_m, lf_n, lf_m, tw = st
     tau, tau_wf, env = ld
     wv_on, wv_beta, wv_goff, wv_omega, wv_k, wv_cb, wv_sb, wv_are, wv_aim = wv[:9]
@@ -910,14 +938,14 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
                 ut[6 + i, c] += tauT[i, c]
         # ---- accelerations and the tanks' correction
         for c in range(ncol):
+            xc = xT[c]  # the new state, contiguous (here, in the tanks' loads and outputs, and
+            # the next step's state)
+            for j in range(nv):
+                xc[j] = c_[j, c]
             if ms_on:  # the memory states at t_{n+1}, from the ship's, and their A_sm x_m from
                 # them (not A_sm z − A_sm L y_s: carried to the next step, that recursion would
                 # keep its round-off in a mode of factor −1 per step that the states do not have)
-                _memory_states(c_, c, x0s, zM, ms_Lptr, ms_Lidx, ms_Lv)
-            xc = xT[c]  # the new state, contiguous (here and in the tanks' loads and outputs)
-            for j in range(n):
-                xc[j] = c_[j, c]
-            if ms_on:
+                _memory_states(xc, c, x0s, zM, ms_Lptr, ms_Lcol, ms_Lv)
                 xm = xc[12:]
                 for i in range(6):
                     mt[c, i] = _rowdot(A12[6 + i, 12:], xm)
@@ -998,7 +1026,7 @@ def march_steps(m0, m1, step, st, ld, wv, tk, ts, out, dpp, dps):
         # ---- advance
         for c in range(ncol):
             for i in range(n):
-                x[i, c] = c_[i, c]
+                x[i, c] = xT[c, i]
             for i in range(12):
                 u_n[i, c] = ut[i, c]
             for i in range(6):

@@ -215,20 +215,29 @@ def memory_deferred(ls: LinearStep, ms: tuple, M_a=None, M_x=None) -> tuple:
     ``M_a``, ``M_x``: the tank closure's load sensitivities (None: no tanks; its weight of
     A_sm x_m is M_a, as L_c = M_a A₆ + M_x with M_x zero on the memory states).
 
-    Returns (on, A_sm L (6 × 12), L on its pattern: ptr (N + 1,), idx, values — each pole is
-    driven by one velocity —, M_a (6 × 6)); ``on`` False (and empty arrays) where
-    :func:`memory_solve` does not apply or the tanks' M_x has memory columns."""
+    Each pole is driven by one velocity, so each row of L has one entry; the rows come in runs
+    driven by the same ship state (the states of one input DOF:
+    :meth:`slosh_cli.vessel.memory.MemoryModel.state_space`), and the loop makes a run as one
+    contiguous vector sweep x_m' = z − l y_k.
+
+    Returns (on, A_sm L (6 × 12), L by runs: the runs' first rows ptr (R + 1,), the ship state
+    of each run col (R,), the entry of each row (N,) —, M_a (6 × 6)); ``on`` False (and empty
+    arrays) where :func:`memory_solve` does not apply, a row of L has other than one entry, or
+    the tanks' M_x has memory columns."""
     z = np.zeros((6, 6))
     on = bool(ms[0]) and (M_x is None or not np.any(np.asarray(M_x)[:, 12:] != 0.0))
-    if not on:
-        return (False, np.zeros((6, 12)), np.zeros(1, np.int64), np.zeros(0, np.int64),
-                np.zeros(0), z)  # fmt: skip
     L = ms[4]
     nz = L != 0.0
-    ptr = np.concatenate([[0], np.cumsum(nz.sum(axis=1))]).astype(np.int64)
+    if not on or not np.all(nz.sum(axis=1) == 1):
+        return (False, np.zeros((6, 12)), np.zeros(1, np.int64), np.zeros(0, np.int64),
+                np.zeros(0), z)  # fmt: skip
+    col = np.argmax(nz, axis=1)
+    first = np.flatnonzero(np.r_[True, col[1:] != col[:-1]])
+    ptr = np.append(first, col.size).astype(np.int64)
     A_sm = ls.A[6:12, 12:]
     Ma = np.ascontiguousarray(M_a, dtype=float) if M_a is not None else z
-    return True, A_sm @ L, ptr, np.nonzero(nz)[1].astype(np.int64), L[nz], Ma
+    val = np.ascontiguousarray(L[np.arange(col.size), col])
+    return True, A_sm @ L, ptr, col[first].astype(np.int64), val, Ma
 
 
 def linear_step(p, dt: float, method: str = "exponential") -> LinearStep:

@@ -190,3 +190,48 @@ def test_consistency_compiled_dp_loop_from_a_displaced_start_equals_the_numpy_lo
     assert "march_thread_cpu_s" in fast["attrs"] and "march_thread_cpu_s" not in ref["attrs"]
     for k in ("eta", "nu", "nu_dot", "tau_command", "eta_hat", "nu_hat", "bias_hat", "thrust"):
         _same(ref[k], fast[k], rtol=1e-10)
+
+
+# --------------------------------------------------------------------------- per-step wave loads
+@pytest.mark.parametrize("speed, lo, hi", [(0.05, 0.0, 0.01), (2.0, 0.05, cm.TAYLOR_MAX),
+                                           (30.0, 1.5, 3.0)])  # fmt: skip
+def test_consistency_per_step_wave_loads_of_a_moving_turning_ship(speed, lo, hi):
+    """Consistency of two implementations: the compiled per-step wave loads
+    (`compiled._wave_loads`: the phasors turned from step to step by e^{iωΔt} and e^{−ik·Δr} —
+    by Taylor polynomials for phase increments up to TAYLOR_MAX, by cos and sin beyond — each
+    direction's components padded with zero ones to WAVE_PAD) against the direct evaluation
+    `WaveLoadTable.at`, for a ship moving at ``speed`` [m/s] and turning, 13 components per
+    direction (padded to 16), to 1e-12 of the largest load. The largest phase increment of a step
+    lies in [lo, hi) (checked): the three cases take the small and the long Taylor sweep and the
+    exact turn; a Taylor sweep at the third case's increments (up to 1.9 rad) would be off by
+    1e-9."""
+    from slosh_cli.environment.spectra import jonswap
+    from slosh_cli.environment.waves import realise_sea
+    from slosh_cli.vessel.hydro.database import load_database
+    from slosh_cli.vessel.wave_loads import MIRROR, WaveLoadTable
+
+    dt, n = 0.1, 400
+    waves = realise_sea(lambda w: jonswap(w, 3.0, 8.7), (0.3, 2.5), 13, 1.0,
+                        np.random.default_rng(4), spreading=2, n_directions=5)  # fmt: skip
+    tab = WaveLoadTable(load_database("supply80"), waves, dt, np.ones(n + 1))
+    (beta, goff, om, k, cb, sb, are, aim, grid, Fre, Fim, D, ddofs) = cm.wave_inputs(tab)
+    assert np.all(np.diff(goff) == 16) and goff[-1] == 80
+    out1, out2 = np.zeros(6), np.zeros(6)
+    zc, zs, cr, ci = (np.empty(om.size) for _ in range(4))
+    rc, rs, track, pq = np.cos(om * dt), np.sin(om * dt), np.zeros(3), np.empty((4, 6))
+    got, ref, big = [], [], 0.0
+    for m in range(n):
+        t = m * dt
+        x, y, psi = speed * t * np.cos(0.3), speed * t * np.sin(0.3), 0.2 + 0.004 * m
+        if m % cm.ANCHOR == 0:
+            track[0] = 0.0
+        elif m:
+            big = max(big, np.max(np.abs(k * ((x - track[1]) * cb + (y - track[2]) * sb))))
+        cm._wave_loads(t, x, y, psi, beta, goff, om, k, cb, sb, are, aim, grid, Fre, Fim, D,
+                       ddofs, MIRROR, out1, out2, zc, zs, rc, rs, track, cr, ci, pq)  # fmt: skip
+        got.append(np.r_[out1, out2])
+        ref.append(np.r_[tab.at(t, x, y, psi)])
+    assert lo <= big < hi
+    got, ref = np.array(got), np.array(ref)
+    for part in (slice(0, 6), slice(6, 12)):  # first order, drift
+        _same(got[:, part], ref[:, part], rtol=1e-12)

@@ -63,12 +63,14 @@ def test_memory_solve_applies_only_to_its_structure(memory_ship):
 def test_consistency_memory_deferred_gives_the_memory_states_of_the_trapezoidal_step(memory_ship):
     ls = linear_step(memory_ship, DT, "trapezoidal")
     ms = memory_solve(ls)
-    on, AL, ptr, idx, val, Ma = memory_deferred(ls, ms)
+    on, AL, ptr, col, val, Ma = memory_deferred(ls, ms)
     assert on and np.all(Ma == 0.0)
     N = ls.A.shape[0] - 12
-    assert np.all(np.diff(ptr) == 1)  # each pole driven by one velocity: one entry per row
+    # each pole driven by one velocity: one entry per row, the rows of one velocity one run
+    assert col.size == 6 and np.array_equal(col, np.arange(6, 12))
+    assert np.array_equal(ptr, np.arange(0, N + 1, N // 6))
     L = np.zeros((N, 12))
-    L[np.repeat(np.arange(N), np.diff(ptr)), idx] = val
+    L[np.arange(N), np.repeat(col, np.diff(ptr))] = val
     assert np.array_equal(L, ms[4])
     D = ms[3]
     A_sm = ls.A[6:12, 12:]
@@ -104,6 +106,9 @@ def test_memory_deferred_applies_only_to_its_structure(memory_ship):
     assert on and np.array_equal(Ma_got, Ma)
     Mx[2, 20] = 1.0  # a tank load that depends on a memory state
     assert not memory_deferred(ls, ms, Ma, Mx)[0]
+    L = ms[4].copy()
+    L[5, 0] = 1e-3  # a memory state driven by two ship states: not by runs
+    assert not memory_deferred(ls, (*ms[:4], L, *ms[5:]))[0]
     assert not memory_deferred(ls, memory_solve(linear_step(memory_ship, DT, "exponential")))[0]
     A = ls.A.copy()
     A[3, 20] = 1e-3  # a memory state in the η̇ rows

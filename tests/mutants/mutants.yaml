@@ -803,6 +803,12 @@
   replacement: "    if False and fitted:"
   physics: "passivity of the radiation force: Re K̂(iω) ⪰ 0 (Ogilvie 1964; Perez & Fossen 2008 §4)"
   tests: [tests/vessel/test_memory.py]
+- name: memory-compiled-states-response
+  file: slosh_cli/kernels/compiled.py
+  original: "xm[j] = zc[j] - val[j] * y"
+  replacement: "xm[j] = zc[j] + val[j] * y"
+  physics: "the fluid-memory states' response to the ship's velocity, x_m' = z − D⁻¹F y_s, in the compiled trapezoidal step (Cummins 1962; Perez & Fossen 2008)"
+  tests: ["tests/kernels/test_compiled.py::test_consistency_compiled_loop_equals_the_numpy_loop"]
 - name: wf-hold-damping-sign
   file: slosh_cli/vessel/dynamics.py
   original: "H[i, 6 + i] = 2.0 * WF_HOLD_ZETA * WF_HOLD_OMEGA * M[i, i]"
