@@ -220,10 +220,10 @@ def memory_deferred(ls: LinearStep, ms: tuple, M_a=None, M_x=None) -> tuple:
     :meth:`slosh_cli.vessel.memory.MemoryModel.state_space`), and the loop makes a run as one
     contiguous vector sweep x_m' = z − l y_k.
 
-    Returns (on, A_sm L (6 × 12), L by runs: the runs' first rows ptr (R + 1,), the ship state
-    of each run col (R,), the entry of each row (N,) —, M_a (6 × 6)); ``on`` False (and empty
-    arrays) where :func:`memory_solve` does not apply, a row of L has other than one entry, or
-    the tanks' M_x has memory columns."""
+    Returns (on, A_sm L (6 × 12), L by runs — the runs' first rows ptr (R + 1,), the ship state
+    of each run col (R,), the entry of each row val (N,) —, M_a (6 × 6)); ``on`` False (and
+    empty arrays) where :func:`memory_solve` does not apply, a row of L has other than one
+    entry, or the tanks' M_x has memory columns."""
     z = np.zeros((6, 6))
     on = bool(ms[0]) and (M_x is None or not np.any(np.asarray(M_x)[:, 12:] != 0.0))
     L = ms[4]
