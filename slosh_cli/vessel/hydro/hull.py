@@ -48,21 +48,35 @@ class PanelMesh:
 
 # --------------------------------------------------------------------------- section shapes
 def superellipse_cm(n: float) -> float:
-    """Area coefficient of the super-ellipse |y/b|^n + |z/T|^n = 1 in its b × T box."""
-    # here: scipy.special is 0.1 s of every start (its gamma, not math.gamma: the committed
-    # example meshes are its digits, tests/vessel/hydro/test_mesh_hulls.py)
-    from scipy.special import gamma
+    """Area coefficient Γ(1 + 1/n)² / Γ(1 + 2/n) of the super-ellipse |y/b|^n + |z/T|^n = 1 in
+    its b × T box."""
+    return math.exp(_log_superellipse_cm(1.0 / n))
 
-    return gamma(1 + 1 / n) ** 2 / gamma(1 + 2 / n)
+
+def _log_superellipse_cm(s: float) -> float:
+    """ln of :func:`superellipse_cm` at n = 1/s: 2 lnΓ(1 + s) − lnΓ(1 + 2s), decreasing in s."""
+    return 2.0 * math.lgamma(1.0 + s) - math.lgamma(1.0 + 2.0 * s)
 
 
 def fit_section_exponent(cm: float) -> float:
-    """Super-ellipse exponent n with :func:`superellipse_cm` (n) = cm (0.5 < cm < 0.995)."""
+    """Super-ellipse exponent n with :func:`superellipse_cm` (n) = cm (0.5 < cm < 0.995).
+
+    Bisection on s = 1/n in (1/400, 1), where ln cm(s) decreases from ≈ −1e-5 to ln ½, to the
+    last bit of s (math.lgamma: no scipy.optimize, which is 0.2–0.4 s of every start of a
+    case with a ship hull, whose tank check calls this)."""
     if not 0.5 < cm < 0.995:
         raise ValueError(f"midship coefficient Cb/Cw = {cm:.3f} outside (0.5, 0.995)")
-    from scipy.optimize import brentq  # here: scipy.optimize is 0.2-0.3 s of every start
-
-    return brentq(lambda n: superellipse_cm(n) - cm, 1.0 + 1e-9, 400.0, xtol=1e-12)
+    target = math.log(cm)
+    lo, hi = 1.0 / 400.0, 1.0 - 1e-9  # ln cm(lo) > target > ln cm(hi)
+    while True:
+        mid = 0.5 * (lo + hi)
+        if not lo < mid < hi:
+            break
+        if _log_superellipse_cm(mid) > target:
+            lo = mid
+        else:
+            hi = mid
+    return 1.0 / (0.5 * (lo + hi))
 
 
 def fit_waterline_exponents(cw: float, lcb_over_half_length: float) -> tuple[float, float]:
@@ -86,9 +100,14 @@ def fit_waterline_exponents(cw: float, lcb_over_half_length: float) -> tuple[flo
     target = lcb_over_half_length
     if not lcb(lo) < target < lcb(hi):
         raise ValueError(f"LCB/(L/2) = {target:.3f} cannot be reached with Cw = {cw:.3f}")
-    from scipy.optimize import brentq  # here: scipy.optimize is 0.2-0.3 s of every start
-
-    uf = brentq(lambda u: lcb(u) - target, lo, hi, xtol=1e-14)
+    # m(p(u)) = u / (2 (2 − u)), so with σ = 2 Cw, τ = 4 Cw LCB/(L/2) and u_a = σ − u_f the LCB
+    # condition u_f/(2 − u_f) − u_a/(2 − u_a) = τ is the quadratic
+    # τ u_f² + (4 − τσ) u_f − 2σ − 2τ(2 − σ) = 0; its root in (lo, hi) in the form without
+    # cancellation (τ → 0: u_f = Cw); b > 2 since 0 ≤ m < 1/2 bounds |τσ| = 8 Cw² |LCB/(L/2)|
+    # below 2 Cw
+    sg, tau = 2.0 * cw, 4.0 * cw * target
+    b, c = 4.0 - tau * sg, -2.0 * sg - 2.0 * tau * (2.0 - sg)
+    uf = -2.0 * c / (b + math.sqrt(b * b - 4.0 * tau * c))
     return p_of(uf), p_of(2 * cw - uf)
 
 

@@ -64,6 +64,62 @@ def test_ship_form_fits_cb_cw_lcb():
         assert vol == pytest.approx(closed(mesh_ship(hull, 2.0))[2], rel=1e-6)
 
 
+@pytest.mark.parametrize(
+    "cw, lcb", [(0.85, -2.3 / 40), (0.5, 0.3), (0.95, 0.001), (0.7, -0.2), (0.6, 0.0), (0.4, 0.4)]
+)
+def test_waterline_exponents_give_cw_and_lcb_by_quadrature(cw, lcb):
+    """The closed-form exponents against the waterline they define, integrated by adaptive
+    quadrature (scipy.integrate.quad; independent of the quadratic solved): Cw = ∫ y/b dξ / 2 and
+    LCB/(L/2) = ∫ ξ y/b dξ / ∫ y/b dξ over ξ = 2x/L in (−1, 1), to 1e-10."""
+    from scipy.integrate import quad
+
+    pf, pa = fit_waterline_exponents(cw, lcb)
+
+    def integral(f):
+        opts = {"epsabs": 1e-14, "epsrel": 1e-13, "limit": 200}
+        return quad(f, 0.0, 1.0, **opts)[0]
+
+    fore = integral(lambda x: 1.0 - x**pf)  # the fore body at +ξ, the aft body at −ξ
+    aft = integral(lambda x: 1.0 - x**pa)
+    moment = integral(lambda x: x * (1.0 - x**pf)) - integral(lambda x: x * (1.0 - x**pa))
+    assert (fore + aft) / 2 == pytest.approx(cw, rel=1e-10)
+    assert moment / (fore + aft) == pytest.approx(lcb, rel=1e-10, abs=1e-13)
+
+
+@pytest.mark.parametrize("cm", [0.501, 0.6, math.pi / 4, 0.9, 0.99])
+def test_section_exponent_gives_the_area_coefficient(cm):
+    """Γ(1 + 1/n)²/Γ(1 + 2/n) by scipy.special.gamma (not the math.lgamma of the fit) at the fitted
+    n equals cm to 1e-13; a circle (cm = π/4) is n = 2; the area of the super-ellipse quadrant
+    by quadrature equals it too."""
+    from scipy.special import gamma
+
+    n = fit_section_exponent(cm)
+    assert gamma(1 + 1 / n) ** 2 / gamma(1 + 2 / n) == pytest.approx(cm, rel=1e-13)
+    if cm == math.pi / 4:
+        assert n == pytest.approx(2.0, rel=1e-13)
+    xg, wg = np.polynomial.legendre.leggauss(400)
+    t = 0.5 * (xg + 1.0)  # the quadrant as y = (1 − z^n)^(1/n), z in (0, 1)
+    assert (0.5 * wg * (1.0 - t**n) ** (1.0 / n)).sum() == pytest.approx(cm, rel=2e-5)
+    with pytest.raises(ValueError, match="outside"):
+        fit_section_exponent(0.5)
+
+
+def test_the_hull_form_of_a_tank_check_imports_no_scipy_optimize():
+    """The tank-in-hull check of every case with a ship hull fits its form: without
+    scipy.optimize (0.2–0.4 s of each start; docs/performance.md "Start-up")."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from slosh_cli.vessel.hydro.hull import ship_shape; "
+        "from slosh_cli.vessel.hydro.schema import ShipHull; "
+        "ship_shape(ShipHull(type='ship', length=80, beam=17.4, draught=5.6, depth=8, "
+        "block_coefficient=0.77, lcb=-2.3)); print('scipy.optimize' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
 def test_lid_covers_waterplane():
     hull = BoxHull(type="box", length=20, beam=4, draught=2, depth=4)
     m = mesh_box(hull, 0.5)
