@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from slosh_cli.kernels import alloc_lp
 from slosh_cli.kernels.step import Kernel, StepLoads
 from slosh_cli.vessel.allocation import Allocator, BoxAllocator
 from slosh_cli.vessel.dp import (
@@ -64,9 +65,33 @@ class DPSystem:
 
 
 def axis_capacity(allocator) -> np.ndarray:
-    """Largest |X|, |Y|, |N| each achievable alone [N, N, N m] (the allocator's
-    ``axis_capacity``)."""
-    return allocator.axis_capacity()
+    """Largest |X|, |Y|, |N| each achievable alone [N, N, N m]: the allocator's
+    ``axis_capacity`` (the reference). For an :class:`~slosh_cli.vessel.allocation.Allocator`
+    its three linear programs — max σ s.t. τ = σ b_i e_i (b_i = Σ_j |B_ij| T_j, the bound no
+    axis exceeds), the limits — are solved by the compiled program of
+    :mod:`slosh_cli.kernels.alloc_lp` from its cold start (x = 0, feasible), the one the DP
+    loop runs: the reference's HiGHS would import scipy.optimize at the set-up of every DP
+    run (0.4 s; docs/performance.md "Start-up"). A program that fails there is the
+    reference's."""
+    if not isinstance(allocator, Allocator):
+        return allocator.axis_capacity()
+    lp = alloc_lp.lp_arrays(allocator)
+    n = lp["c"].size
+    w = alloc_lp.lp_work(n)
+    bound = np.abs(lp["BT"]).sum(axis=1)
+    out = np.empty(3)
+    for i in range(3):
+        g = np.zeros(3)
+        g[i] = bound[i]
+        basis = np.full(n, -1, np.int64)  # no warm basis: the cold start at x = 0
+        active = np.zeros(lp["G"].shape[0], np.bool_)
+        st = alloc_lp.solve_lp(lp["G"], lp["h"], lp["c"], lp["BT"], np.zeros(3), g, basis,
+                               lp["cold"], w["E"], w["f"], w["A"], w["Ai"], w["vec"], active,
+                               w["stats"])  # fmt: skip
+        if st != alloc_lp.OPTIMAL:
+            return allocator.axis_capacity()
+        out[i] = min(max(float(w["vec"][0, -1]), 0.0), 1.0) * bound[i]
+    return out
 
 
 def thrust_load_history(system: ThrusterSystem | None, thrust, angle) -> np.ndarray:

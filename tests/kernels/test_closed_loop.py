@@ -10,10 +10,11 @@ import pytest
 from scipy import signal
 
 from slosh_cli.environment.current import current_load
-from slosh_cli.kernels.closed_loop import run_closed_loop
+from slosh_cli.kernels.closed_loop import axis_capacity, run_closed_loop
 from slosh_cli.kernels.step import StepLoads
 from slosh_cli.models.dp import build_dp
 from slosh_cli.runs.ship import simulate_dp
+from slosh_cli.vessel.allocation import Allocator, BoxAllocator
 from slosh_cli.vessel.dp import mass_damping_3dof, natural_from_bandwidth
 from slosh_cli.vessel.dynamics import params_from_database
 from slosh_cli.vessel.hydro.database import load_database
@@ -333,3 +334,33 @@ def test_case_files_validate_and_plots_are_written(db, tmp_path):
     assert np.all(np.isfinite(H["power"])) and np.all(H["rpm"] <= 150.0 + 1e-9)
     files = plot_dp(H, tmp_path, others={"off": simulate_dp(off, duration=2.0)})
     assert all(f.stat().st_size > 1000 for f in files)
+
+
+def test_axis_capacity_of_fixed_units_is_the_analytic_one():
+    """Two mains at y = ±5 m, tunnels at x = ±30 m, each of capacity T: X and Y 2T alone, N 70T
+    (tunnels ±T at ±30 m, mains ±T at ∓5 m) — by the compiled linear program of the DP loop."""
+    T = 1e5
+    al = Allocator([[-30, -5], [-30, 5], [30, 0], [-30, 0]], [False] * 4,
+                   [0.0, 0.0, math.pi / 2, math.pi / 2], [T] * 4)  # fmt: skip
+    np.testing.assert_allclose(axis_capacity(al), [2 * T, 2 * T, 70 * T], rtol=1e-12)
+
+
+def test_consistency_axis_capacity_compiled_equals_highs():
+    """The compiled programs against the reference's (scipy HiGHS) on 25 random layouts of 3–8
+    azimuths, tunnels and mains, both priorities: rtol 1e-10; a box allocator's own."""
+    rng = np.random.default_rng(7)
+    done = 0
+    while done < 25:
+        m = int(rng.integers(3, 9))
+        pos = np.column_stack([rng.uniform(-40, 40, m), rng.uniform(-8, 8, m)])
+        kind = rng.integers(0, 3, m)  # 0 azimuth, 1 tunnel, 2 main
+        fixed = np.where(kind == 1, math.pi / 2, 0.0)
+        try:
+            al = Allocator(pos, kind == 0, fixed, rng.uniform(0.5e5, 4e5, m),
+                           "yaw" if done % 2 else "direction")  # fmt: skip
+        except ValueError:  # rank < 3: refused
+            continue
+        np.testing.assert_allclose(axis_capacity(al), al.axis_capacity(), rtol=1e-10)
+        done += 1
+    box = BoxAllocator([1e5, 2e5, 3e6])
+    np.testing.assert_array_equal(axis_capacity(box), box.axis_capacity())
