@@ -71,7 +71,7 @@ from slosh_cli.constants import __version__
 from slosh_cli.errors import SloshDiskFullError, SloshDivergenceError
 from slosh_cli.io import interrupts, labels
 from slosh_cli.io.bounds import FINITE, Bound, default_bound
-from slosh_cli.io.validity import time_domain_validity
+from slosh_cli.io.validity import Moments, time_domain_validity
 
 FRAMES = layout.FRAMES
 
@@ -267,6 +267,7 @@ class ResultWriter:
         self._t0 = time.perf_counter()
         self._bounds: dict[str, Bound] = {}
         self._extremes: dict[str, list] = {}
+        self._moments = Moments()  # what the validity assessment of the close takes
         self._lock = threading.RLock()
         self._datasets: dict[str, h5py.Dataset] = {}  # open handles: no lookup per block
         self._cached = 0  # bytes HDF5 may hold unwritten: its chunk cache per history
@@ -748,7 +749,11 @@ class ResultWriter:
 
     def _track(self, name: str, t: np.ndarray, block) -> None:
         """Largest rise and drop (and their times) of the datasets with a warning range,
-        relative to the ullage and the depth."""
+        relative to the ullage and the depth; the moments of those the validity assessment takes
+        (:class:`~slosh_cli.io.validity.Moments`)."""
+        kind = Moments.wants(name)
+        if kind is not None:
+            self._moments.add(name, kind, block)
         bound = self._bounds.get(name)
         if bound is None or (bound.rise is None and bound.drop is None):
             return
@@ -774,7 +779,7 @@ class ResultWriter:
         time_domain_validity`: attributes ``linear_validity_*`` and warnings). A failure to
         assess it is itself a warning: it never keeps the file from closing."""
         try:
-            return time_domain_validity(f, self.case)
+            return time_domain_validity(f, self.case, self._moments)
         except (OSError, RuntimeError, KeyError, ValueError, TypeError, AttributeError) as exc:
             return [f"the validity of linear sloshing could not be assessed: {exc}"]
 

@@ -3,7 +3,8 @@ linear sloshing"; the measures and thresholds: :mod:`slosh_cli.tank.validity`).
 
 :func:`time_domain_validity` is called by the result writer when it closes a time-domain file
 (:meth:`slosh_cli.io.hdf5.ResultWriter._finalize`): per tank group with a free surface, the
-largest |ζ| of the free-surface field and of the probes, read in blocks, the still depth
+largest |ζ| of the free-surface field and of the probes (kept by the writer as it wrote them, or
+read back in blocks), the still depth
 (``depth_m``), the ullage from the case's geometry, the free-surface breadth along the tank axis
 with the larger base-shear RMS. It writes the attributes ``linear_validity_*`` on the tank's
 group and returns the warnings. :func:`frequency_validity` does the same for ``slosh rao`` from
@@ -19,6 +20,12 @@ import numpy as np
 
 from slosh_cli.geometry import shape_of
 from slosh_cli.tank import validity as tv
+
+#: the datasets of a tank group whose largest |value| the assessment takes (:func:`_abs_max`), and
+#: those whose column RMS it takes (:func:`_rms`): the result writer keeps both as it writes
+#: them (:class:`Moments`), so that the close does not read the file back
+ABS_MAX_KEYS = ("free_surface_elevation", "probe_elevation")
+RMS_KEYS = ("base_shear",)
 
 BLOCK = 4096
 #: the most values [-] a block read holds (4 MiB of doubles): a free-surface field of 1 785
@@ -50,7 +57,44 @@ def _tank_cfg(case, name: str):
     return None
 
 
-def _abs_max(d) -> float:
+class Moments:
+    """The largest |value| (of :data:`ABS_MAX_KEYS`) and the column sums of squares (of
+    :data:`RMS_KEYS`) of the datasets of a file as its rows are written, by dataset path
+    (``tanks/<name>/<key>``, no leading slash): what :func:`time_domain_validity` would read
+    back at the close."""
+
+    def __init__(self):
+        self.abs_max: dict[str, float] = {}
+        self.sumsq: dict[str, list] = {}  # path: [column sums of x² (array), rows]
+
+    @staticmethod
+    def wants(path: str) -> str | None:
+        """``"abs"`` or ``"rms"`` for a dataset path of a tank group that
+        :func:`time_domain_validity` assesses, else None."""
+        parts = path.strip("/").split("/")
+        if len(parts) != 3 or parts[0] != "tanks":
+            return None
+        return "abs" if parts[2] in ABS_MAX_KEYS else "rms" if parts[2] in RMS_KEYS else None
+
+    def add(self, path: str, kind: str, x: np.ndarray) -> None:
+        """Take the rows ``x`` (n × …) as written to ``path``; ``kind`` from :meth:`wants`."""
+        path = path.strip("/")
+        x = np.asarray(x, dtype=float)
+        if not x.size:  # a dataset never seen is read back at the close
+            return
+        if kind == "abs":
+            m = float(np.nanmax(np.abs(x)))
+            self.abs_max[path] = max(self.abs_max.get(path, 0.0), m)
+        elif x.ndim == 2:
+            e = self.sumsq.setdefault(path, [np.zeros(x.shape[1]), 0])
+            e[0] = e[0] + (x**2).sum(axis=0)
+            e[1] += len(x)
+
+
+def _abs_max(d, moments: Moments | None = None) -> float:
+    key = d.name.strip("/")
+    if moments is not None and key in moments.abs_max:
+        return moments.abs_max[key]
     best = 0.0
     rows = _rows_per_block(d)
     for i0 in range(0, d.shape[0], rows):
@@ -60,7 +104,11 @@ def _abs_max(d) -> float:
     return best
 
 
-def _rms(d) -> np.ndarray:
+def _rms(d, moments: Moments | None = None) -> np.ndarray:
+    key = d.name.strip("/")
+    if moments is not None and key in moments.sumsq:
+        s, n = moments.sumsq[key]
+        return np.sqrt(s / max(n, 1))
     s = np.zeros(d.shape[1])
     n = 0
     rows = _rows_per_block(d)
@@ -87,9 +135,10 @@ def _assess(name: str, depth: float, cfg, zeta_max: float, qx: float, qy: float,
     return attrs, tv.warnings_of(name, m, what=what, zeta_max=zeta_max, axis=axis)
 
 
-def time_domain_validity(f, case) -> list[str]:
+def time_domain_validity(f, case, moments: Moments | None = None) -> list[str]:
     """Write ``linear_validity_*`` on every tank group of the open result file ``f`` (module
-    docstring) and return the warnings."""
+    docstring) and return the warnings. ``moments``: those of the datasets as the writer wrote
+    them (:class:`Moments`; a dataset it does not hold is read back from the file)."""
     out: list[str] = []
     if "tanks" not in f:
         return out
@@ -101,13 +150,13 @@ def time_domain_validity(f, case) -> list[str]:
         seen = False
         for key in ("free_surface_elevation", "probe_elevation"):
             if key in g and g[key].ndim == 2 and g[key].shape[0] and g[key].shape[1]:
-                zeta = max(zeta, _abs_max(g[key]))
+                zeta = max(zeta, _abs_max(g[key], moments))
                 seen = True
         if not seen:
             continue
         qx = qy = math.nan
         if "base_shear" in g and g["base_shear"].ndim == 2 and g["base_shear"].shape[0]:
-            q = _rms(g["base_shear"])
+            q = _rms(g["base_shear"], moments)
             if q.size >= 2:
                 qx, qy = float(q[0]), float(q[1])
         attrs, warns = _assess(

@@ -13,6 +13,7 @@ import pytest
 
 from slosh_cli import load_case, rao, run
 from slosh_cli.cli import main
+from slosh_cli.io import validity
 from slosh_cli.io.summary import run_info
 from tests.sweep.cases import TANK
 
@@ -90,6 +91,40 @@ def test_coupled_run_states_its_validity(tmp_path, hs, warns):  # hs: the wave a
     msgs = [w for w in run_info(p)["warnings"] if "linear sloshing" in w]
     assert bool(msgs) == warns, (z, msgs)
     assert (z / 2.4 >= 0.1) == warns
+
+
+def test_the_close_reads_no_history_back(tmp_path, monkeypatch):
+    """The writer keeps the largest |ζ| and the base shear's RMS as it writes the rows
+    (validity.Moments): with the read-back made to fail, the tank's validity is stated all the
+    same, and equal to the histories' (read back here)."""
+
+    def no_read(d):
+        raise AssertionError(f"{d.name} read back at the close")
+
+    monkeypatch.setattr(validity, "_rows_per_block", no_read)
+    p = run(load_case(_tank_case(tmp_path, 0.05, "t")), tmp_path / "t.h5")
+    assert not [w for w in run_info(p)["warnings"] if "could not be assessed" in w]
+    with h5py.File(p) as f:
+        a = f["tanks/box"].attrs
+        assert a["linear_validity_zeta_max_m"] == pytest.approx(_largest(f, "box"), rel=1e-15)
+        assert a["linear_validity_breadth_axis"] == "y"
+
+
+def test_moments_of_blocks_equal_those_of_the_whole():
+    """Moments.add over blocks of random rows (a NaN-free field, a 6-column shear) against the
+    whole array: max |x| exactly, the column RMS to 1e-14; other datasets are not kept."""
+    rng = np.random.default_rng(3)
+    m = validity.Moments()
+    fs, q = rng.normal(size=(97, 40)), rng.normal(size=(97, 6))
+    for i0, i1 in ((0, 10), (10, 10), (10, 61), (61, 97)):
+        for path, x in (("tanks/a/free_surface_elevation", fs), ("/tanks/a/base_shear", q)):
+            m.add(path, validity.Moments.wants(path), x[i0:i1])
+    assert m.abs_max["tanks/a/free_surface_elevation"] == np.abs(fs).max()
+    s, n = m.sumsq["tanks/a/base_shear"]
+    np.testing.assert_allclose(np.sqrt(s / n), np.sqrt((q**2).mean(axis=0)), rtol=1e-14)
+    assert validity.Moments.wants("tanks/a/wall_pressure") is None
+    assert validity.Moments.wants("vessel/eta") is None
+    assert validity.Moments.wants("tanks/a/probe_elevation") == "abs"
 
 
 RAO = """\
