@@ -30,6 +30,8 @@ matrices Q_χᵀ K Q_χ with :func:`basis_matrix`) splits the condensation befor
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.linalg as sl
 import scipy.sparse as sp
@@ -39,6 +41,10 @@ REL_TOL = 1e-9
 #: A matrix commutes with a permutation when max |P A Pᵀ − A| ≤ COMMUTE_TOL · max |A| (the
 #: paper tank's condensed K̃ and M: 3e-15 to 2.4e-14).
 COMMUTE_TOL = 1e-10
+#: A column of an operator is even (odd) under a reflection when max |C[perm] ∓ C| of the column
+#: is at most PARITY_TOL times its largest |entry| (:func:`mirror_fold`; the modes of the blocks
+#: of :func:`symmetric_eigh` are even or odd to the last bit)
+PARITY_TOL = 1e-12
 
 
 def reflections(xy: np.ndarray) -> list[np.ndarray]:
@@ -183,3 +189,69 @@ def symmetric_eigh(A: np.ndarray, B: np.ndarray, xy: np.ndarray, perms=None):
     lam = np.concatenate(lams)
     order = np.argsort(lam, kind="stable")
     return lam[order], np.concatenate(phis, axis=1)[:, order], len(basis)
+
+
+@dataclass(frozen=True)
+class MirrorFold:
+    """The product C η (C: n_out × m) of an operator whose rows are points that the reflections
+    of :func:`reflections` map onto themselves, and whose columns are each even or odd under each
+    reflection (the modes of a mirror-symmetric tank at its free-surface nodes): per character χ
+    present, Z_χ = η_χ C_χᵀ over the columns of χ and one point of each orbit of the group
+    (``rep``); the orbit's other points g(r) are Σ_χ χ(g) Z_χ(r). |G| times fewer
+    multiplications than C η (the paper's tank: 473 modes at 1 785 points, 4 classes, 455
+    orbits). Built by :func:`mirror_fold`."""
+
+    n_out: int
+    cols: tuple  # per character present: its columns of C (int arrays)
+    blocks: tuple  # per character: C[rep][:, cols]ᵀ (m_χ × n_orbits), contiguous
+    signs: np.ndarray  # (|G|, characters): χ(g)
+    flat: np.ndarray  # (n_out,): g · n_orbits + (the position of r in rep) of row i = g(r)
+
+    def apply(self, eta: np.ndarray) -> np.ndarray:
+        """C η of ``eta`` (m,) or time-major (N × m): (n_out,) or (N × n_out)."""
+        e = np.asarray(eta, dtype=float)
+        e2 = e[None] if e.ndim == 1 else e
+        n = e2.shape[0]
+        Z = np.empty((n, len(self.cols), self.blocks[0].shape[1]))
+        for k, (c, B) in enumerate(zip(self.cols, self.blocks, strict=True)):
+            np.matmul(e2[:, c], B, out=Z[:, k, :])
+        W = np.matmul(self.signs, Z)  # (N, |G|, orbits): every image of each orbit
+        out = W.reshape(n, -1)[:, self.flat]
+        return out[0] if e.ndim == 1 else out
+
+
+def mirror_fold(C: np.ndarray, xy: np.ndarray) -> MirrorFold | None:
+    """The :class:`MirrorFold` of the dense ``C`` (n_out × m) whose rows are the points ``xy``
+    (n_out × 2) [m], or None when the points have no mirror symmetry (:func:`reflections`) or a
+    column is neither even nor odd under one of its reflections (to :data:`PARITY_TOL`)."""
+    C = np.asarray(C, dtype=float)
+    perms = reflections(xy) if C.ndim == 2 and C.shape[0] == len(xy) else []
+    if not perms or C.shape[1] == 0:
+        return None
+    big = np.abs(C).max(axis=0)
+    odd = []  # per reflection: which columns are odd
+    for p in perms:
+        ev = np.abs(C[p] - C).max(axis=0) <= PARITY_TOL * big
+        od = np.abs(C[p] + C).max(axis=0) <= PARITY_TOL * big
+        if not np.all(ev | od):
+            return None
+        odd.append(~ev)  # a zero column is even
+    n = len(xy)
+    elements, gens = [np.arange(n)], [np.zeros(len(perms), dtype=bool)]
+    for k, p in enumerate(perms):  # the group: products of the reflections (as symmetry_basis)
+        elements += [p[e] for e in elements]
+        gens += [s | (np.arange(len(perms)) == k) for s in gens]
+    images = np.stack(elements, axis=1)  # (n, |G|): g(i)
+    first = images.min(axis=1)  # the orbit's first point, of every point
+    rep = np.unique(first)
+    where = np.full(n, -1)
+    where[rep] = np.arange(rep.size)
+    g_of = np.argmax(images[first] == np.arange(n)[:, None], axis=1)  # i = g(first(i))
+    code = sum(o.astype(int) << k for k, o in enumerate(odd))  # each column's character
+    chars = np.unique(code)
+    signs = np.array([[-1.0 if np.count_nonzero(s & ((c >> np.arange(len(perms))) & 1 == 1)) % 2
+                       else 1.0 for c in chars] for s in gens])  # fmt: skip
+    cols = tuple(np.flatnonzero(code == c) for c in chars)
+    blocks = tuple(np.ascontiguousarray(C[np.ix_(rep, c)].T) for c in cols)
+    flat = g_of * rep.size + where[first]
+    return MirrorFold(n, cols, blocks, signs, flat)

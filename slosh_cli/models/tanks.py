@@ -188,7 +188,10 @@ def _prepare_modal(model, motion, dt, comps, post, q0, p_fs0s, pops, damping=0.0
         st = ModalNewmark(mm, dt, zeta=zeta)
         steppers.append(st)
         states.append(st.start(c.S @ q0, p_fs0))
-        projections.append({name: P for (name, cj), P in mm.ops.items() if cj == ci})
+        # the free-surface field (every field row of the run: the largest product of the
+        # outputs) by the mirror symmetry of its points and modes, where they have it
+        projections.append({name: P.folded(post.fs_xy) if name == "fs" else P
+                            for (name, cj), P in mm.ops.items() if cj == ci})  # fmt: skip
     return TankRun(
         model,
         motion,

@@ -71,8 +71,10 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 from slosh_cli.fem.fe_model import FEModel
 from slosh_cli.fem.linalg import Factor, nested_dissection, trailing_block
 from slosh_cli.fem.symmetry import (
+    MirrorFold,
     basis_matrix,
     grid_reflections,
+    mirror_fold,
     sparse_commutes,
     symmetric_eigh,
     symmetry_basis,
@@ -95,15 +97,26 @@ BLOCK = 64
 class Projection:
     """An output operator C in modal form: C p = ``eta`` @ η + ``q`` @ q (rows: outputs).
 
-    ``eta`` (n_out × n_modes), ``q`` (n_out × 6) or None when C has no interior part."""
+    ``eta`` (n_out × n_modes), ``q`` (n_out × 6) or None when C has no interior part. ``fold``:
+    the same ``eta`` product by the mirror symmetry of its rows and modes
+    (:class:`slosh_cli.fem.symmetry.MirrorFold`, :meth:`folded`), or None."""
 
     eta: np.ndarray
     q: np.ndarray | None
+    fold: MirrorFold | None = None
+
+    def folded(self, xy: np.ndarray) -> Projection:
+        """This projection with its ``eta`` product folded by the mirror symmetry of its rows,
+        the points ``xy`` (n_out × 2) [m, tank axes] (:func:`slosh_cli.fem.symmetry.mirror_fold`:
+        the free-surface field of a box or a prismatic tank, 1 785 points and 473 modes on the
+        paper's, in 0.4 of the time of the whole product); itself when they have none."""
+        fold = mirror_fold(self.eta, xy)
+        return self if fold is None else dataclasses.replace(self, fold=fold)
 
     def apply(self, eta: np.ndarray, q: np.ndarray | None = None) -> np.ndarray:
         """Outputs of modal amplitudes ``eta`` (n_modes,) or time-major (N × n_modes), with the
         rigid accelerations ``q`` (6,) or (N × 6); returns (n_out,) or (N × n_out)."""
-        out = eta @ self.eta.T
+        out = eta @ self.eta.T if self.fold is None else self.fold.apply(eta)
         if self.q is not None and q is not None:
             out = out + q @ self.q.T
         return out

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.linalg as sl
 
-from slosh_cli.fem.symmetry import reflections, symmetric_eigh, symmetry_basis
+from slosh_cli.fem.symmetry import mirror_fold, reflections, symmetric_eigh, symmetry_basis
 
 
 def _grid(nx: int, ny: int, centre_y: bool = True) -> np.ndarray:
@@ -109,3 +109,54 @@ def test_a_pencil_that_is_not_symmetric_is_solved_whole():
     lam, phi, blocks = symmetric_eigh(A, B, xy)
     assert blocks == 1
     np.testing.assert_allclose(lam, sl.eigh(A, B, eigvals_only=True), rtol=1e-12, atol=1e-12)
+
+
+def _parity_columns(xy, m, seed, kinds=((0, 0), (0, 1), (1, 0), (1, 1))):
+    """m columns of products of cos (even) and sin (odd) in x and in y at the points ``xy``, of
+    the parities ``kinds`` taken in turn."""
+    rng = np.random.default_rng(seed)
+    cols = []
+    for j in range(m):
+        px, py = kinds[j % len(kinds)]
+        a, b = rng.uniform(0.3, 2.0, 2)
+        fx = np.sin(a * xy[:, 0]) if px else np.cos(a * xy[:, 0])
+        fy = np.sin(b * xy[:, 1]) if py else np.cos(b * xy[:, 1])
+        cols.append(fx * fy)
+    return np.column_stack(cols)
+
+
+@pytest.mark.parametrize(("nx", "ny", "centre_y"), [(7, 5, True), (8, 6, True), (7, 4, False)])
+def test_mirror_fold_equals_the_whole_product(nx, ny, centre_y):
+    """C η folded by the reflections against C η by one product, for columns of every parity,
+    points on and off the mirror planes, one or two reflections: to 1e-13 of the largest
+    output; 1-D and time-major η; the orbits' count is the fold's saving."""
+    xy = _grid(nx, ny, centre_y)
+    kinds = ((0, 0), (0, 1), (1, 0), (1, 1)) if centre_y else ((0, 0), (1, 0))
+    C = _parity_columns(xy, 23, seed=nx, kinds=kinds)
+    fold = mirror_fold(C, xy)
+    assert fold is not None and len(fold.cols) == len(kinds)
+    G = 4 if centre_y else 2
+    orbits = fold.blocks[0].shape[1]
+    folded = np.round(
+        np.column_stack([np.abs(xy[:, 0]), np.abs(xy[:, 1]) if centre_y else xy[:, 1]]), 9
+    )
+    assert orbits == len(np.unique(folded, axis=0))
+    assert orbits < len(xy) / G + len(xy) / 2  # the points on a plane are their own images
+    eta = np.random.default_rng(1).standard_normal((9, 23))
+    want = eta @ C.T
+    assert np.abs(fold.apply(eta) - want).max() <= 1e-13 * np.abs(want).max()
+    assert np.abs(fold.apply(eta[4]) - want[4]).max() <= 1e-13 * np.abs(want).max()
+
+
+def test_no_fold_of_a_mixed_column_or_asymmetric_points():
+    """A column that is neither even nor odd (cos + sin in x), or points not mirrored onto
+    themselves: None (the whole product is used)."""
+    xy = _grid(7, 5)
+    C = _parity_columns(xy, 8, seed=3)
+    mixed = C.copy()
+    mixed[:, 2] += np.cos(xy[:, 0])  # column 2 was odd in x
+    assert mirror_fold(mixed, xy) is None
+    shifted = xy + np.array([0.1, 0.0])  # about x = 0.1: a reflection in y only
+    fold = mirror_fold(_parity_columns(shifted, 8, seed=3, kinds=((0, 0), (0, 1))), shifted)
+    assert fold is not None and fold.signs.shape == (2, 2)
+    assert mirror_fold(C, xy[::-1][:-1]) is None  # rows not the points

@@ -75,3 +75,33 @@ def test_consistency_acoustic_modes_against_the_direct_solver(tmp_path):
     assert np.max(np.abs(a - b)) < 0.01 * np.max(np.abs(b)), np.max(np.abs(a - b)) / np.max(
         np.abs(b)
     )
+
+
+@pytest.mark.parametrize(
+    ("geometry", "folded"),
+    [
+        ({"type": "rectangular", "length": 3.0, "width": 1.0, "height": 1.0}, True),
+        ({"type": "prismatic", "length": 2.0,  # a section wider on one side: x mirror alone
+          "section": [[-0.6, 0.0], [0.4, 0.0], [0.5, 1.0], [-0.6, 1.0]]}, True),
+        ({"type": "cylinder", "radius": 0.5, "height": 1.0}, None),  # each harmonic its own
+    ],
+)  # fmt: skip
+def test_the_free_surface_field_folded_by_symmetry_equals_the_whole_product(geometry, folded):
+    """The free-surface field's projection of a modal run, folded by the mirror symmetry of its
+    points and modes (fem.symmetry.MirrorFold) where they have it, against the whole product
+    η Cᵀ computed here: to 1e-12 of the largest elevation, for random modal amplitudes."""
+    from slosh_cli.models.tanks import prepare
+    from slosh_cli.tank.motion import Harmonic
+    from tests.tank.analytic import tank
+
+    model = tank(geometry, 0.5, 0.1)
+    run = prepare(model, Harmonic(1, 0.01, 2.0), 0.01, solver="modal")
+    rng = np.random.default_rng(5)
+    for P in (p["fs"] for p in run.projections):
+        if folded is not None:
+            assert (P.fold is not None) == folded
+        eta = rng.standard_normal((17, P.eta.shape[1]))
+        want = eta @ P.eta.T
+        got = P.apply(eta)
+        assert got.shape == want.shape
+        assert np.abs(got - want).max() <= 1e-12 * np.abs(want).max()
