@@ -216,7 +216,7 @@ class MirrorFold:
         for k, (c, B) in enumerate(zip(self.cols, self.blocks, strict=True)):
             np.matmul(e2[:, c], B, out=Z[:, k, :])
         W = np.matmul(self.signs, Z)  # (N, |G|, orbits): every image of each orbit
-        out = W.reshape(n, -1)[:, self.flat]
+        out = W.reshape(n, W.shape[1] * W.shape[2])[:, self.flat]  # N may be 0
         return out[0] if e.ndim == 1 else out
 
 

@@ -146,6 +146,7 @@ def test_mirror_fold_equals_the_whole_product(nx, ny, centre_y):
     want = eta @ C.T
     assert np.abs(fold.apply(eta) - want).max() <= 1e-13 * np.abs(want).max()
     assert np.abs(fold.apply(eta[4]) - want[4]).max() <= 1e-13 * np.abs(want).max()
+    assert fold.apply(eta[:0]).shape == (0, len(xy))  # a block without a field row
 
 
 def test_no_fold_of_a_mixed_column_or_asymmetric_points():
