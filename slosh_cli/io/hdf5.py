@@ -140,6 +140,20 @@ FLUSH_SECONDS = 5.0
 CACHE_CHUNKS = 1
 
 
+def put_rows(d: h5py.Dataset, n0: int, rows: np.ndarray) -> None:
+    """Extend the resizable dataset ``d`` to n0 + len(rows) rows and write ``rows`` (n × its row
+    shape) from row n0 — ``d.resize`` and ``d[n0:] = rows`` by HDF5's own calls
+    (``H5Dset_extent``, a hyperslab, ``H5Dwrite``): h5py's slicing costs ≈ 0.2 ms per call, and
+    a 3-hour DP storm makes ≈ 8 000 of them (docs/performance.md "The output thread")."""
+    tail = d.id.shape[1:]  # its row shape: a row of (n,) goes to a dataset of (N, 1) as before
+    a = np.ascontiguousarray(rows, dtype=np.float64).reshape((len(rows), *tail))
+    d.id.set_extent((n0 + len(a), *tail))
+    if a.size:
+        space = d.id.get_space()
+        space.select_hyperslab((n0,) + (0,) * (a.ndim - 1), a.shape)
+        d.id.write(h5py.h5s.create_simple(a.shape), space, a)
+
+
 def chunk_cache(chunks: tuple[int, ...], itemsize: int = 8) -> dict:
     """The chunk-cache settings (``rdcc_nbytes``, ``rdcc_nslots``) of a dataset of ``chunks``
     appended block by block: :data:`CACHE_CHUNKS` chunks (module docstring)."""
@@ -615,9 +629,7 @@ class ResultWriter:
                 try:
                     for name, block in items:
                         d = self._dataset(name)
-                        n0 = d.shape[0]
-                        d.resize((n0 + keep, *d.shape[1:]))
-                        d[n0:] = np.asarray(block)[:keep]
+                        put_rows(d, d.id.shape[0], np.asarray(block)[:keep])
                         if name != tname:
                             self._track(name, t[:keep], np.asarray(block)[:keep])
                 except (OSError, RuntimeError) as exc:
@@ -677,13 +689,9 @@ class ResultWriter:
         f = self.file
         with interrupts.deferred():
             n0 = self._n
-            ds = self._dataset("time")
-            ds.resize((n0 + keep,))
-            ds[n0:] = t[:keep]
+            put_rows(self._dataset("time"), n0, t[:keep])
             for name, block in rows.items():
-                d = self._dataset(name)
-                d.resize((n0 + keep, *d.shape[1:]))
-                d[n0:] = block[:keep]
+                put_rows(self._dataset(name), n0, np.asarray(block)[:keep])
                 self._track(name, t[:keep], block[:keep])
             self._n += keep
             self._t_last = float(t[keep - 1])
