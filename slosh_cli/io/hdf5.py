@@ -144,7 +144,8 @@ def put_rows(d: h5py.Dataset, n0: int, rows: np.ndarray) -> None:
     """Extend the resizable dataset ``d`` to n0 + len(rows) rows and write ``rows`` (n × its row
     shape) from row n0 — ``d.resize`` and ``d[n0:] = rows`` by HDF5's own calls
     (``H5Dset_extent``, a hyperslab, ``H5Dwrite``): h5py's slicing costs ≈ 0.2 ms per call, and
-    a 3-hour DP storm makes ≈ 8 000 of them (docs/performance.md "The output thread")."""
+    a 3-hour DP storm makes ≈ 8 000 of them (docs/performance.md, "The serial part and the
+    output thread")."""
     tail = d.id.shape[1:]  # its row shape: a row of (n,) goes to a dataset of (N, 1) as before
     a = np.ascontiguousarray(rows, dtype=np.float64).reshape((len(rows), *tail))
     d.id.set_extent((n0 + len(a), *tail))
