@@ -31,6 +31,16 @@ never builds a Krylov basis; the Lanczos route now keeps ncv below n_s.
 
 The constant-pressure mode (K 1 = 0: 3D models and harmonic m = 0) has λ = 0 and is dropped: the
 smallest eigenvalue when K 1 = 0, none otherwise (harmonics m ≥ 1, Dirichlet on the axis).
+
+Symmetry. A mesh that is its own mirror image in x = 0 and/or y = 0 (a box, a prismatic section
+symmetric about its centre line: the mirrors of its structured grid, with K and M unchanged by
+each, :mod:`slosh_cli.fem.symmetry`) has K and M block diagonal in the basis Q = [Q_χ] of the
+characters of the mirrors' group: each class's pencil Q_χᵀ K Q_χ, Q_χᵀ M Q_χ (a quarter of the
+DOFs for two mirrors) is solved by the routes above for ``count`` modes, φ = Q_χ y (M-normalised:
+Q is orthonormal), and the lowest ``count`` of all classes are the pencil's. The constant mode
+lies in the class of the trivial character. The same eigenvalues to round-off (7e-15 on the
+paper's tank), for four smaller factors and Lanczos runs: the paper's tank, 20 modes, 3.8 → 1.4 s
+at 50 % fill, 8.5 → 2.2 s at 90 % (docs/performance.md, "Natural modes").
 """
 
 from __future__ import annotations
@@ -43,6 +53,7 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from slosh_cli.errors import SloshRunError
 from slosh_cli.fem.linalg import Factor, nested_dissection, trailing_block
+from slosh_cli.fem.symmetry import basis_matrix, grid_reflections, sparse_commutes, symmetry_basis
 
 #: Below this size the pencil is solved densely.
 DENSE_LIMIT = 300
@@ -89,15 +100,39 @@ def natural_modes(
 
     At most the finite modes exist (the mass DOFs less the constant mode): asking for more returns
     them all. ``sigma`` [rad²/s²] < 0: the Lanczos shift (default −1; a value near −λ₁/2 converges
-    fastest). ``grid``: structured-grid indices of the DOFs (nested-dissection ordering).
+    fastest). ``grid``: structured-grid indices of the DOFs (nested-dissection ordering; and the
+    mirrors of a mesh that is its own mirror image: module docstring, "Symmetry").
     Raises :class:`SloshRunError` only if every route fails.
     """
     K = sp.csr_matrix(K)
     M = sp.csr_matrix(M)
+    zero = has_constant_mode(K)
+    perms = []
+    if grid is not None and len(grid) == K.shape[0]:
+        perms = [p for p in grid_reflections(grid) if sparse_commutes(K, p)
+                 and sparse_commutes(M, p)]  # fmt: skip
+    if not perms:
+        return _natural_modes(K, M, count, sigma, grid, zero)
+    n, grid = K.shape[0], np.asarray(grid)
+    omegas, shapes = [], []
+    for idx, coef in symmetry_basis(perms):
+        Q = basis_matrix(idx, coef, n)
+        trivial = bool(np.all(coef > 0))  # the class of the constant mode (K 1 = 0)
+        w, v = _natural_modes((Q.T @ K @ Q).tocsr(), (Q.T @ M @ Q).tocsr(), count, sigma,
+                              grid[idx].min(axis=1), zero and trivial)  # fmt: skip
+        omegas.append(w)
+        shapes.append(Q @ v)
+    omega = np.concatenate(omegas)
+    order = np.argsort(omega, kind="stable")[: int(count)]
+    return omega[order], np.concatenate(shapes, axis=1)[:, order]
+
+
+def _natural_modes(K: sp.csr_matrix, M: sp.csr_matrix, count: int, sigma, grid, zero: bool):
+    """:func:`natural_modes` of one pencil, whole; ``zero``: it has the constant mode (λ = 0,
+    dropped)."""
     n = K.shape[0]
     mass = mass_dofs(M)
     n_mass = int(mass.sum())
-    zero = has_constant_mode(K)
     count = min(int(count), n_mass - int(zero))
     if count <= 0:
         return np.zeros(0), np.zeros((n, 0))

@@ -127,17 +127,24 @@ def commutes(A: np.ndarray, perm: np.ndarray) -> bool:
     return bool(np.abs(A[np.ix_(perm, perm)] - A).max(initial=0.0) <= COMMUTE_TOL * big)
 
 
+def _group(perms: list[np.ndarray]) -> tuple[np.ndarray, list[np.ndarray]]:
+    """The group of the commuting involutions ``perms``, element by element: ``images`` (n × |G|,
+    column g the permutation g(i), the identity first) and, per element, which reflections it is
+    the product of (bool per reflection)."""
+    elements = [np.arange(len(perms[0]))]
+    gens = [np.zeros(len(perms), dtype=bool)]
+    for k, p in enumerate(perms):
+        elements += [p[e] for e in elements]
+        gens += [s | (np.arange(len(perms)) == k) for s in gens]
+    return np.stack(elements, axis=1), gens
+
+
 def symmetry_basis(perms: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
     """The basis Q_χ of each character χ of the group of the commuting involutions ``perms``
     (module docstring), each as (idx, coef) of shape (n_χ, |G|): column j of Q_χ is
     Σ_g coef[j, g] e_{idx[j, g]}. Characters without a vector are left out."""
     n = len(perms[0])
-    elements = [np.arange(n)]  # the group: products of the reflections
-    signs = [np.zeros(len(perms), dtype=bool)]  # which reflections each element holds
-    for k, p in enumerate(perms):
-        elements += [p[e] for e in elements]
-        signs += [s | (np.arange(len(perms)) == k) for s in signs]
-    images = np.stack(elements, axis=1)  # (n, |G|): g(i)
+    images, signs = _group(perms)
     first = np.nonzero(images.min(axis=1) == np.arange(n))[0]  # the first node of each orbit
     idx = images[first]
     same = idx[:, :, None] == idx[:, None, :]
@@ -237,11 +244,7 @@ def mirror_fold(C: np.ndarray, xy: np.ndarray) -> MirrorFold | None:
             return None
         odd.append(~ev)  # a zero column is even
     n = len(xy)
-    elements, gens = [np.arange(n)], [np.zeros(len(perms), dtype=bool)]
-    for k, p in enumerate(perms):  # the group: products of the reflections (as symmetry_basis)
-        elements += [p[e] for e in elements]
-        gens += [s | (np.arange(len(perms)) == k) for s in gens]
-    images = np.stack(elements, axis=1)  # (n, |G|): g(i)
+    images, gens = _group(perms)
     first = images.min(axis=1)  # the orbit's first point, of every point
     rep = np.unique(first)
     where = np.full(n, -1)

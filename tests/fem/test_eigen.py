@@ -194,3 +194,46 @@ def test_lanczos_gives_the_same_modes_to_the_last_bit_every_time(monkeypatch):
     w1, v1 = eig.natural_modes(fe.K, fe.M, 6, sigma=-1.0, grid=grid)
     w2, v2 = eig.natural_modes(fe.K, fe.M, 6, sigma=-1.0, grid=grid)
     assert np.array_equal(w1, w2) and np.array_equal(v1, v2)
+
+
+@pytest.mark.parametrize(
+    ("geometry", "classes"),
+    [
+        ({"type": "rectangular", "length": 4.0, "width": 2.4, "height": 2.0}, 4),
+        ({"type": "prismatic", "length": 3.0,  # a section wider on one side: the x mirror alone
+          "section": [[-1.2, 0.0], [0.8, 0.0], [1.0, 2.0], [-1.2, 2.0]]}, 2),
+    ],
+    ids=["box", "asymmetric-section"],
+)  # fmt: skip
+@pytest.mark.parametrize("route", ["lanczos", "condensed"])
+def test_consistency_modes_by_symmetry_class_equal_the_whole_pencils(monkeypatch, geometry,
+                                                                    classes, route):  # fmt: skip
+    """Consistency test: the modes of a mirror-symmetric mesh solved one symmetry class at a time
+    against the whole pencil solved at once (no grid: no mirrors): the same 12 ω to 1e-10, each
+    shape the same up to its sign (|φᵀ M φ_whole| = 1 to 1e-8), M-orthonormal, residuals < 1e-8;
+    one solve per class, the constant mode (in the trivial class) dropped; by Lanczos and by the
+    exact condensation."""
+    import slosh_cli.fem.eigen as eig
+
+    fe, grid = tank_fe(geometry, 0.5, size=0.25)
+    if route == "lanczos":
+        monkeypatch.setattr(eig, "DENSE_LIMIT", 0)
+        monkeypatch.setattr(eig, "CONDENSE_LIMIT", 0)
+    else:
+        monkeypatch.setattr(eig, "CONDENSE_SHARE", 0.0)
+    whole, vw = eig.natural_modes(fe.K, fe.M, 12, sigma=-0.5)
+    solves = []
+    real = eig._natural_modes
+
+    def spy(K, *args):
+        solves.append(K.shape[0])
+        return real(K, *args)
+
+    monkeypatch.setattr(eig, "_natural_modes", spy)
+    w, v = eig.natural_modes(fe.K, fe.M, 12, sigma=-0.5, grid=grid)
+    assert len(solves) == classes and sum(solves) == fe.K.shape[0]
+    np.testing.assert_allclose(w, whole, rtol=1e-10)
+    assert w[0] > 1e-3  # the constant mode is not among them
+    np.testing.assert_allclose(v.T @ (fe.M @ v), np.eye(12), atol=1e-10)
+    np.testing.assert_allclose(np.abs(np.einsum("ij,ij->j", v, fe.M @ vw)), 1.0, atol=1e-8)
+    assert residuals(fe.K, fe.M, w, v).max() < 1e-8
