@@ -5,7 +5,7 @@ The same linear program as :meth:`slosh_cli.vessel.allocation.Allocator._solve_l
 the reference): over x = [v (k), s (k), σ] (v = u / T the extended thrust components relative
 to their unit's capacity, s ≥ |v| their L1 effort, σ the scale)
 
-    min  −σ + ε Σ s_j   (ε = :data:`~slosh_cli.vessel.allocation.EFFORT`)
+    min  −σ + Σ ε_j s_j   (ε_j = :func:`~slosh_cli.vessel.allocation.effort_weights`)
     s.t. (B T v − σ g) / r = f / r        (3 equalities: τ = f + σ g, rows scaled by r)
          cos θ_i v_x + sin θ_i v_y ≤ cos(π/32)   (each azimuth's inscribed 32-gon)
          ±v_j − s_j ≤ 0,   −1 ≤ v_j ≤ 1 (fixed units),   0 ≤ σ ≤ 1,
@@ -13,7 +13,7 @@ to their unit's capacity, s ≥ |v| their L1 effort, σ the scale)
 with f = [0, 0, N], g = [X, Y, 0] (yaw priority: the largest α = σ with [αX, αY, N] feasible),
 f = 0, g = [0, 0, N] (its fallback β) or f = 0, g = τ (direction priority). The bounds
 0 ≤ s ≤ 1 of the reference and the box rows of the azimuth components are left out: they are
-implied (s_j = |v_j| at every optimum since ε > 0; the 32-gon lies inside the box), so the
+implied (s_j = |v_j| at every optimum since ε_j > 0; the 32-gon lies inside the box), so the
 optimal set is the same.
 
 Method: a dense active-set (simplex) method in the inequality form (Fletcher 1987, *Practical
@@ -47,7 +47,7 @@ import math
 
 import numpy as np
 
-from slosh_cli.vessel.allocation import EFFORT, N_POLY
+from slosh_cli.vessel.allocation import N_POLY, effort_weights
 
 try:  # numba is a dependency; guarded as in slosh_cli.kernels.compiled
     from numba import njit
@@ -125,7 +125,7 @@ def lp_arrays(allocator) -> dict:
     cold = [0, 1, 2, 3 + len(rows) - 1]
     cold += [3 + abs_start + j for j in range(k)]
     cold += [3 + abs_start + k + j for j in range(k) if j not in piv]
-    c = np.concatenate([np.zeros(k), np.full(k, EFFORT), [-1.0]])
+    c = np.concatenate([np.zeros(k), effort_weights(k), [-1.0]])
     return {"G": np.ascontiguousarray(G), "h": np.array(h), "c": c,
             "BT": np.ascontiguousarray(B * T), "T": T.copy(),
             "cold": np.array(cold, np.int64)}  # fmt: skip

@@ -13,9 +13,10 @@ to unit commands (docs/design.md §5; docs/thrusters_dp.md).
   (the horizontal force keeps its direction, the yaw moment is delivered in full); if even
   [0, 0, N] is infeasible, the largest β with [0, 0, βN]. ``priority="direction"`` instead scales
   the whole command (keeps the direction of τ in all three components). A small L1 penalty picks
-  the least thrust among the optimal solutions. Azimuth circles |u| ≤ T_max are replaced by
-  inscribed 32-gons, so no solution ever exceeds a limit (at most 0.5 % of the capacity is lost
-  in that case only).
+  the least thrust among the optimal solutions (:func:`effort_weights`: each extended component
+  1 % dearer than the one before it, so that the program has one optimum). Azimuth circles
+  |u| ≤ T_max are replaced by inscribed 32-gons, so no solution ever exceeds a limit (at most
+  0.5 % of the capacity is lost in that case only).
 * The paper's simple form (``max_force``): three generalised actuators with box limits,
   solved in closed form with the same priorities.
 """
@@ -30,6 +31,24 @@ import numpy as np
 
 N_POLY = 32
 EFFORT = 1e-4  # L1 weight of the thrust use in the LP objective (relative to α = 1)
+#: the step between the L1 weights of two consecutive extended components, relative to EFFORT
+EFFORT_STEP = 0.01
+
+
+def effort_weights(k: int) -> np.ndarray:
+    """The L1 weights (k,) of the extended components' thrust use |u_j|/T_j in the program's
+    objective: EFFORT·(1 + EFFORT_STEP·j), j = 0 … k − 1 in the order of the case's units.
+
+    Equal weights leave an edge of optima wherever two components move the force alike: the
+    y-components of two azimuths at the same x (twin stern units) give the same Y and N for any
+    split of their sum, at the same L1. Which end of that edge a simplex returns then depends on
+    its pivoting and on the processor's rounding: HiGHS and the compiled program
+    (:mod:`slosh_cli.kernels.alloc_lp`) returned different splits of the paper's DP ship on a
+    processor with AVX-512, and the runs drifted apart (η by 3e-3 m in 120 s). Unequal weights
+    make the optimum a single point (at all but isolated commands); a difference of
+    EFFORT·EFFORT_STEP = 1e-6 in the reduced costs is ten times HiGHS's dual feasibility
+    tolerance (1e-7) and far above the compiled program's (1e-13)."""
+    return EFFORT * (1.0 + EFFORT_STEP * np.arange(k, dtype=float))
 
 
 @dataclass
@@ -144,7 +163,7 @@ class Allocator:
         ref = np.maximum(np.abs(fixed_part) + np.abs(scaled_part), 1e-3 * np.abs(BT).sum(axis=1))
         A_eq = np.hstack([BT, np.zeros((3, k)), -scaled_part[:, None]]) / ref[:, None]
         b_eq = fixed_part / ref
-        c = np.concatenate([np.zeros(k), np.full(k, EFFORT), [-1.0]])
+        c = np.concatenate([np.zeros(k), effort_weights(k), [-1.0]])
         r = linprog(c, A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=b_eq, bounds=bounds, method="highs")
         if r.status != 0:
             return None

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from slosh_cli.kernels.alloc_lp import allocator_solver, lp_arrays
-from slosh_cli.vessel.allocation import EFFORT, Allocator
+from slosh_cli.vessel.allocation import EFFORT, Allocator, effort_weights
 
 POS = np.array([[30.0, 0.0], [26.0, 0.0], [-37.8, -5.0], [-37.8, 5.0]])
 AZ = np.array([False, False, True, True])
@@ -28,7 +28,7 @@ CASES = Path(__file__).resolve().parents[2] / "cases"
 
 def _objective(al, u, alpha):
     """−α + ε Σ|u_j|/T_j: the program's objective at an allocation (its s_j = |v_j|)."""
-    return -alpha + EFFORT * float(np.sum(np.abs(np.asarray(u) / al.T)))
+    return -alpha + float(effort_weights(al.T.size) @ np.abs(np.asarray(u) / al.T))
 
 
 def _check(al, solve, tau, prev=None):
@@ -48,7 +48,8 @@ def _check(al, solve, tau, prev=None):
     if al.priority == "yaw" and a > 0:  # [αX, αY, N]: the direction kept, the yaw in full
         want = np.array([a * tau[0], a * tau[1], tau[2]])
         assert np.abs(out - want).max() <= 1e-9 * big
-    # what is unique: the objective (α or β with the effort term)
+    # the one optimum (effort_weights): the same commands, and so the same objective
+    assert np.abs(u - np.array(ref[0])).max() <= 1e-9 * al.T.max()
     sig = a if (al.priority == "direction" or a > 0 or b == 1.0) else b
     sig_ref = a_ref if (al.priority == "direction" or a_ref > 0 or b_ref == 1.0) else b_ref
     assert _objective(al, u, sig) == pytest.approx(_objective(al, ref[0], sig_ref), abs=1e-10)
@@ -122,12 +123,13 @@ def test_consistency_compiled_lp_equals_highs_random_layouts():
     assert n_sat > 1000
 
 
-def test_a_degenerate_optimum_same_objective_other_thrusts():
-    """A command of the DP storm (supply80 + the 50 m tank, t = 357.7 s) with α = 1 whose optimum
-    is not unique on the symmetric layout: HiGHS's optimum with the azimuths' thrusts exchanged
-    and the tunnels' re-solved for the same force is another feasible allocation of the same
-    objective (the closed loops' histories can part at such a step: which optimum a solver
-    returns is its own choice); the compiled program's objective is the same."""
+def test_a_former_edge_of_optima_has_one_optimum():
+    """A command of the DP storm (supply80 + the 50 m tank, t = 357.7 s) with α = 1 on the
+    symmetric layout. HiGHS's optimum with the azimuths' thrusts exchanged and the tunnels'
+    re-solved for the same force is another feasible allocation: with equal L1 weights it had the
+    same objective (an edge of optima, whose ends the two solvers returned at will, and the closed
+    loops' histories parted there). With :func:`~slosh_cli.vessel.allocation.effort_weights` it
+    costs more, and the compiled program returns HiGHS's allocation itself."""
     al = Allocator(POS, AZ, FIXED, LIM)
     solve = allocator_solver(al)
     before = np.array([-585666.271398174, -180237.998722242, 2880835.3259053803])  # 0.02 s earlier
@@ -146,9 +148,10 @@ def test_a_degenerate_optimum_same_objective_other_thrusts():
     assert np.abs(al.B @ other - tau).max() < 1e-8 * np.abs(tau).max()  # the same force …
     assert np.all(np.abs(other[:2]) <= LIM[:2])  # … feasible …
     assert np.abs(other - u).max() > 0.1 * LIM.max()  # … other thrusts …
-    assert _objective(al, other, 1.0) == pytest.approx(_objective(al, u, 1.0), abs=1e-12)
-    assert _objective(al, solve(tau, prev)[0], 1.0) == pytest.approx(_objective(al, u, 1.0),
-                                                                       abs=1e-12)  # fmt: skip
+    flat = np.full(al.T.size, EFFORT)  # … at the same cost with equal weights, more with these
+    assert flat @ np.abs(other / al.T) == pytest.approx(flat @ np.abs(u / al.T), abs=1e-12)
+    assert _objective(al, other, 1.0) > _objective(al, u, 1.0) + 1e-9
+    np.testing.assert_allclose(solve(tau, prev)[0], u, rtol=0, atol=1e-6)
 
 
 def test_lp_rows_and_cold_basis():

@@ -163,3 +163,54 @@ def test_consistency_unit_values_give_what_the_former_array_code_gave(alloc):
         np.testing.assert_allclose(angle, want_a, rtol=1e-14)
         if k % 2:
             assert angle[3] == prev[3]
+
+
+def _program_solution(al, tau, weights, order):
+    """The yaw-priority program of :meth:`Allocator._solve_lp` for the command ``tau`` with the
+    L1 ``weights`` (k,), solved by HiGHS with its variables in the order ``order`` (a
+    permutation of the k components, applied to v and s alike): the extended commands u [N]."""
+    from scipy.optimize import linprog
+
+    A_ub, b_ub, bounds, BT = al._lp_matrices()
+    k = al.B.shape[1]
+    fixed, g = np.array([0.0, 0.0, tau[2]]), np.array([tau[0], tau[1], 0.0])
+    ref = np.maximum(np.abs(fixed) + np.abs(g), 1e-3 * np.abs(BT).sum(axis=1))
+    A_eq = np.hstack([BT, np.zeros((3, k)), -g[:, None]]) / ref[:, None]
+    c = np.concatenate([np.zeros(k), weights, [-1.0]])
+    p = np.concatenate([order, k + order, [2 * k]])
+    r = linprog(c[p], A_ub=A_ub[:, p], b_ub=b_ub, A_eq=A_eq[:, p], b_eq=fixed / ref,
+                bounds=[bounds[i] for i in p], method="highs")  # fmt: skip
+    assert r.status == 0
+    x = np.empty(2 * k + 1)
+    x[p] = r.x
+    return x[:k] * al.T
+
+
+def test_the_saturated_allocation_is_the_programs_one_optimum(alloc):
+    """The twin stern azimuths (the same x) give the same Y and N for any split of their
+    y-components: with equal L1 weights the program has an edge of optima, and HiGHS returns
+    another end of it when its variables come in another order (checked below: in many of these
+    commands, by up to tens of kN). With :func:`effort_weights` the optimum is one point: the
+    three orders agree to 1e-6 N, and :meth:`Allocator.allocate` returns it."""
+    from slosh_cli.vessel.allocation import EFFORT, effort_weights
+
+    k = alloc.B.shape[1]
+    orders = (np.arange(k), np.arange(k)[::-1], np.array([0, 1, 4, 5, 2, 3]))
+    rng = np.random.default_rng(1)
+    # the first: the command at which the compiled loop and the reference parted (10.05 s of
+    # the stepped paper DP case, tests/kernels/test_alloc_lp.py)
+    taus = [np.array([2300440.24844808, -2955140.16986496, 1617026.72698625])]
+    while len(taus) < 60:
+        d = rng.normal(size=2)
+        tau = np.array([*(rng.uniform(1e5, 3e6) * d / np.linalg.norm(d)), rng.uniform(-4e6, 4e6)])
+        if alloc.allocate(tau).saturated:
+            taus.append(tau)
+    ties = 0
+    for tau in taus:
+        equal = [_program_solution(alloc, tau, np.full(k, EFFORT), o) for o in orders]
+        ties += max(np.max(np.abs(e - equal[0])) for e in equal) > 1.0
+        u = [_program_solution(alloc, tau, effort_weights(k), o) for o in orders]
+        for other in u[1:]:
+            np.testing.assert_allclose(other, u[0], rtol=0, atol=1e-6)
+        np.testing.assert_allclose(alloc.allocate(tau).u, u[0], rtol=0, atol=1e-6)
+    assert ties >= 15  # the commands sit on the equal weights' edges of optima
