@@ -21,9 +21,15 @@ THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 def cores() -> int:
-    """The processors of this machine (``os.cpu_count``): the default number of local workers,
-    and the count :func:`slosh_cli.sweep.execution._pipelines` fits two threads per worker on."""
-    return os.cpu_count() or 1
+    """The processors this process may run on: its CPU affinity (``os.sched_getaffinity``,
+    which ``taskset``, a batch scheduler or a container's cpuset restrict), else the machine's
+    (``os.cpu_count``, where the system has no affinity). The default number of local workers,
+    and the count :func:`slosh_cli.sweep.execution._pipelines` fits two threads per worker on:
+    a sweep held to one processor runs its worker's cases on one thread."""
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
 
 
 @contextlib.contextmanager

@@ -49,3 +49,20 @@ def test_the_server_preloads_the_module_that_loads_the_kernels():
     import importlib.util
 
     assert importlib.util.find_spec(workers.PRELOAD) is not None
+
+
+def test_the_cores_are_those_the_process_may_run_on(monkeypatch):
+    """A process held to one processor (``taskset -c 0``, a cpuset) counts one core, so a sweep
+    there runs one worker, on one thread (``_pipelines(1, 1)`` is False: tests/sweep/
+    test_execution.py); without an affinity call, the machine's count."""
+    if not hasattr(os, "sched_getaffinity") or len(os.sched_getaffinity(0)) < 2:
+        pytest.skip("needs a processor affinity of two processors or more")
+    mine = os.sched_getaffinity(0)
+    assert workers.cores() == len(mine)
+    os.sched_setaffinity(0, {min(mine)})
+    try:
+        assert workers.cores() == 1
+    finally:
+        os.sched_setaffinity(0, mine)
+    monkeypatch.delattr(os, "sched_getaffinity")
+    assert workers.cores() == (os.cpu_count() or 1)
