@@ -6,8 +6,15 @@ coarser tank mesh (1.5 m) and Hs = 1, 1.5, …, 4.5 m (``--set environment.waves
 * the 8 cases run one after the other in one process (``runner.run``, no sweep machinery):
   the reference time;
 * ``slosh sweep`` with 1 worker and with 2 workers (``--no-plots``), wall time of the command;
-* the speed-up (1 worker / 2 workers, :data:`REPEATS` pairs in turn, the median and each
-  pair's; target ≥ 1.8 on 2 cores, issue 25) and the sweep machinery's
+  and with 1 worker held to one processor (its CPU affinity, as ``taskset -c 0`` sets it): a
+  worker on one core runs each case's march and outputs on one thread, as each of 2 workers on
+  2 cores does, while a lone worker on 2 cores pipelines them on two threads
+  (``sweep.execution._pipelines``);
+* the speed-ups (:data:`REPEATS` rounds in turn, the median and each round's): 2 workers over
+  1 worker on one core — what a second core adds to the sweep, the figure issue 25 asks ≥ 1.8 of
+  (it was measured when a lone worker also ran on one thread) — and 2 workers over 1 worker on
+  both cores (bounded by 2 / 1.7: one pipelined case keeps ≈ 1.7 cores busy); the sweep
+  machinery's
   overhead per case, (1-worker sweep − reference) / 8 (target < 0.5 s): the validation and
   checks of every case, the worker server's start, the kernel warm-up, the dispatch, the
   statistics and the summary;
@@ -87,9 +94,12 @@ def machine_speedup(n: int = 3_000_000) -> float:
     return times[0] / times[1]
 
 
-def _timed(cmd: list[str]) -> float:
+def _timed(cmd: list[str], cpu: int | None = None) -> float:
+    """Wall time [s] of ``cmd``; ``cpu``: the one processor it (and every process it starts)
+    may run on."""
+    pin = None if cpu is None else (lambda: os.sched_setaffinity(0, {cpu}))
     t0 = time.perf_counter()
-    r = subprocess.run(cmd, capture_output=True, text=True)
+    r = subprocess.run(cmd, capture_output=True, text=True, preexec_fn=pin)
     dt = time.perf_counter() - t0
     if r.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({r.returncode}): {r.stderr[-2000:]}")
@@ -120,13 +130,19 @@ def bench_sweep(duration: float = 400.0, repeats: int = REPEATS) -> dict:
             ]
         )
         base = [slosh, "sweep", str(case), "--set", AXIS, "--no-plots", "-q"]
-        pairs = []  # (1 worker, 2 workers), REPEATS times in turn: each pair's ratio is kept
+        cpu = min(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None
+        rounds = []  # (1 worker, 2 workers, 1 worker on one core), REPEATS times in turn
         for i in range(repeats):
             one = _timed([*base, "-o", str(tmp / f"w1-{i}"), "--workers", "1"])
-            pairs.append((one, _timed([*base, "-o", str(tmp / f"w2-{i}"), "--workers", "2"])))
-        ratios = [a / b for a, b in pairs]
-        k = int(np.argsort(ratios)[len(ratios) // 2])  # the pair of the median ratio
-        t1, t2 = pairs[k]
+            two = _timed([*base, "-o", str(tmp / f"w2-{i}"), "--workers", "2"])
+            core = (_timed([*base, "-o", str(tmp / f"c1-{i}"), "--workers", "1"], cpu)
+                    if cpu is not None else float("nan"))  # fmt: skip
+            rounds.append((one, two, core))
+        ratios = [a / b for a, b, _ in rounds]
+        per_core = [c / b for _, b, c in rounds]
+        k = int(np.argsort(ratios)[len(ratios) // 2])  # the round of the median ratio
+        t1, t2, _ = rounds[k]
+        kc = int(np.argsort(per_core)[len(per_core) // 2])
         same = subprocess.run(
             [slosh, "compare", str(tmp / "w2-0"), str(tmp / "w1-0")],
             capture_output=True,
@@ -143,6 +159,9 @@ def bench_sweep(duration: float = 400.0, repeats: int = REPEATS) -> dict:
         "workers2_s": t2,
         "speedup": t1 / t2,
         "speedups": ratios,
+        "workers1_one_core_s": rounds[kc][2],
+        "speedup_over_one_core": per_core[kc],
+        "speedups_over_one_core": per_core,
         "overhead_per_case_s": (t1 - t_seq) / N_CASES,
         "identical": same.returncode == 0,
     }
@@ -155,9 +174,15 @@ def bench_sweep(duration: float = 400.0, repeats: int = REPEATS) -> dict:
         f"({t_seq / N_CASES:.2f} s per case, process start included)"
     )
     print(f"  slosh sweep --workers 1: {t1:.1f} s; --workers 2: {t2:.1f} s (the median pair)")
-    print(f"  speed-up on 2 workers: {res['speedup']:.2f}x (target >= 1.8; each pair: "
-          f"{', '.join(f'{r:.2f}' for r in ratios)}); {res['speedup'] / max(spin0, spin1):.0%} "
-          "of the machine's best (the pure-Python loop below)")  # fmt: skip
+    print(f"  slosh sweep --workers 1 held to one processor: {rounds[kc][2]:.1f} s (the median "
+          "round's)")  # fmt: skip
+    print(f"  speed-up of 2 workers over 1 worker on one core: {per_core[kc]:.2f}x (target "
+          f">= 1.8; each round: {', '.join(f'{r:.2f}' for r in per_core)}); "
+          f"{per_core[kc] / max(spin0, spin1):.0%} of the machine's best (the pure-Python loop "
+          "below)")  # fmt: skip
+    print(f"  speed-up of 2 workers over 1 worker on both cores (its cases pipelined on two "
+          f"threads; at most 2 / 1.7): {res['speedup']:.2f}x (each round: "
+          f"{', '.join(f'{r:.2f}' for r in ratios)})")  # fmt: skip
     print(
         f"  sweep machinery overhead per case: {res['overhead_per_case_s']:.2f} s (target < 0.5 s)"
     )
