@@ -36,6 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
+from slosh_cli.bench.memory import peak_rss_mib
 from slosh_cli.config import load_case
 from slosh_cli.config.schema import Tank, n_steps_of
 from slosh_cli.io.summary import statistics
@@ -77,7 +78,7 @@ def _child(spec: str) -> None:
     path = run(case, Path(s["out"]), progress=progress)
     wall = time.perf_counter() - t0
     ru = resource.getrusage(resource.RUSAGE_SELF)
-    print(json.dumps({"inner_wall_s": wall, "rss_mib": ru.ru_maxrss / 1024.0,
+    print(json.dumps({"inner_wall_s": wall, "rss_mib": peak_rss_mib(),
                       "cpu_s": ru.ru_utime + ru.ru_stime, "path": str(path),
                       "marks": marks}))  # fmt: skip
     # the process then ends as the `slosh` executable's does (slosh_cli.cli.run): heap frozen

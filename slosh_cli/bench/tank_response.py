@@ -19,13 +19,13 @@ step, peak memory, and the speed-up modal vs direct measured in this same run.
 from __future__ import annotations
 
 import os
-import resource
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
+from slosh_cli.bench.memory import peak_rss_mib
 from slosh_cli.config import load_case
 from slosh_cli.config.schema import n_steps_of
 from slosh_cli.kernels import tank_march
@@ -131,7 +131,7 @@ def run_solver(solver: str, duration: float, dt: float) -> dict:
     else:
         out["recurrence_step_s"] = timer.t / n
         out["outputs_step_s"] = rows_timer.t / n
-    out["peak_memory_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    out["peak_memory_mib"] = peak_rss_mib()
     return out
 
 
