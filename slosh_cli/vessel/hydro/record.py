@@ -11,6 +11,7 @@ travelling to starboard (beam sea from port), π = head sea.
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import os
 from dataclasses import dataclass, field
@@ -179,11 +180,37 @@ def is_file(path: Path) -> bool:
         return False
 
 
+#: the databases read in this process: (resolved path, device, inode, size, mtime [ns]) → the
+#: database as read (:func:`read_database`); a file rewritten in place is read again
+_READ: dict[tuple, HydroDatabase] = {}
+_READ_MAX = 8
+
+
 def read_database(path: str | Path) -> HydroDatabase:
-    """Read a database written by :func:`write_database` (``slosh hydro``)."""
+    """Read a database written by :func:`write_database` (``slosh hydro``): a new object each
+    call, which the caller may change. A file read before in this process and unchanged since
+    (the same inode, size and modification time) is copied from memory: the checks and the
+    set-up of a case read its database four times, a sweep's parent once per case
+    (4–6 ms → 0.3 ms for supply80.h5: the HDF5 reads and the file's SHA-256)."""
     path = Path(path)
     if not is_file(path):
         raise SloshInputError(f"{path}: hydrodynamic database not found")
+    try:
+        st = path.stat()
+        key = (str(path.resolve()), st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns)
+    except OSError:
+        key = None
+    if key is not None and key in _READ:
+        return copy.deepcopy(_READ[key])
+    db = _read_database(path)
+    if key is not None:
+        if len(_READ) >= _READ_MAX:
+            _READ.pop(next(iter(_READ)))
+        _READ[key] = copy.deepcopy(db)
+    return db
+
+
+def _read_database(path: Path) -> HydroDatabase:
     try:
         with h5py.File(path, "r") as f:
             data = {name: f[name][()] for name in DATASETS}

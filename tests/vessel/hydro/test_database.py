@@ -132,3 +132,34 @@ def test_a_database_path_is_taken_from_the_case_file_folder(tmp_path, monkeypatc
     assert load_database("db.h5", folder).draught == p.db.draught
     with pytest.raises(SloshInputError, match="db.h5: hydrodynamic database not found"):
         load_database("db.h5")  # not in the working directory
+
+
+def test_a_database_read_again_is_a_new_copy_of_an_unchanged_file(tmp_path, monkeypatch):
+    """The second read of an unchanged file comes from memory (one HDF5 read for two calls), as
+    a new object: changing the first read's arrays or provenance leaves the next read as the
+    file has it. A file rewritten in place is read again."""
+    import shutil
+
+    import h5py
+
+    from slosh_cli.vessel.hydro import record
+
+    p = tmp_path / "ship.h5"
+    shutil.copy(builtin_path("supply80"), p)
+    reads = []
+    real = record._read_database
+    monkeypatch.setattr(record, "_read_database", lambda path: reads.append(path) or real(path))
+    first = read_database(p)
+    m = first.added_mass.copy()
+    first.added_mass[:] = 0.0
+    first.provenance["database"] = "changed"
+    second = read_database(p)
+    assert len(reads) == 1
+    np.testing.assert_array_equal(second.added_mass, m)
+    assert second.provenance["database"] == str(p)
+    assert second is not first and second.added_mass is not first.added_mass
+    with h5py.File(p, "r+") as f:  # rewritten: another mass, another modification time
+        f["added_mass"][...] = 2.0 * f["added_mass"][()]
+    third = read_database(p)
+    assert len(reads) == 2
+    np.testing.assert_allclose(third.added_mass, 2.0 * m)
