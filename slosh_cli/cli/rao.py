@@ -13,27 +13,13 @@ from rich.console import Console
 from rich.table import Table
 
 from slosh_cli.cli import app
+from slosh_cli.cli.options import parse_headings
 from slosh_cli.config import load_case
 from slosh_cli.errors import SloshInputError
 from slosh_cli.io.rao import export_rao, write_rao
 from slosh_cli.runs.frequency import STAT_KEYS, rao_case, rao_summary, summary_statistics
 
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
-
-
-def parse_headings(headings: str | None) -> list[float]:
-    """``--headings`` ("0,45,90") as finite floats [deg]; SloshInputError otherwise."""
-    if not headings:
-        return []
-    try:
-        out = [float(h) for h in headings.split(",") if h.strip()]
-    except ValueError:
-        raise SloshInputError(
-            f"--headings: {headings!r} is not a comma-separated list of degrees"
-        ) from None
-    if not all(math.isfinite(h) for h in out):
-        raise SloshInputError(f"--headings: {headings!r} must be finite numbers")
-    return out
 
 
 def _hours(seconds: float) -> str:

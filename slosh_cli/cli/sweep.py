@@ -24,7 +24,7 @@ import typer
 from rich.console import Console
 
 from slosh_cli.cli import app
-from slosh_cli.cli.rao import parse_headings
+from slosh_cli.cli.options import parse_headings
 from slosh_cli.errors import SloshInputError, SloshRunError
 from slosh_cli.layout import SWEEP_POINTS_CSV as POINTS_CSV
 from slosh_cli.layout import SWEEP_SUMMARY_CSV as SUMMARY_CSV

@@ -215,6 +215,23 @@ def test_a_named_command_imports_its_own_module_alone():
     assert all(c in r.stdout for c in COMMANDS)
 
 
+def test_a_sweep_imports_no_other_command():
+    """`slosh sweep` (here refused: no such case) imports slosh_cli.cli.sweep and the parsers
+    it shares with other commands (slosh_cli.cli.options), not `slosh rao`'s module, which it
+    took ``--headings``'s parser from."""
+    code = (
+        "import sys\n"
+        "from slosh_cli.cli import main\n"
+        "assert main(['sweep', 'nope.yaml', '--set', 'simulation.dt=0.01,0.02']) == 2\n"
+        "print(sorted(m for m in sys.modules if m.startswith('slosh_cli.cli.')))\n"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=ENV, timeout=120
+    )
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "['slosh_cli.cli.options', 'slosh_cli.cli.sweep']", r.stdout
+
+
 def test_the_help_lists_every_command_without_importing_the_solvers():
     """`slosh -h` in a fresh process: every command on one line of its summary
     (slosh_cli.cli.SUMMARY), and none of the command modules, numba, scipy or xarray imported
