@@ -18,6 +18,7 @@ step, peak memory, and the speed-up modal vs direct measured in this same run.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import tempfile
 import time
@@ -59,6 +60,20 @@ def _substitution_time(factor, n: int, repeat: int = 20) -> float:
     return float(np.median(times))
 
 
+@contextlib.contextmanager
+def _cache_in(folder: Path):
+    """``SLOSH_CACHE_DIR`` = ``folder`` (the tank set-up cache, slosh_cli.tank.cache) inside."""
+    old = os.environ.get("SLOSH_CACHE_DIR")
+    os.environ["SLOSH_CACHE_DIR"] = str(folder)
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop("SLOSH_CACHE_DIR", None)
+        else:
+            os.environ["SLOSH_CACHE_DIR"] = old
+
+
 class _Timer:
     """Wraps a callable and accumulates its wall time."""
 
@@ -74,10 +89,12 @@ class _Timer:
 
 
 def run_solver(solver: str, duration: float, dt: float) -> dict:
-    """One timed run of the benchmark case with ``solver`` ("modal" or "direct")."""
+    """One timed run of the benchmark case with ``solver`` ("modal" or "direct"); its set-up
+    cold, in an empty tank cache of its own (with a cache hit the set-up has no stages to time,
+    and a second ``make bench`` failed on the missing stage times)."""
 
     out: dict = {"solver": solver, "duration_s": duration, "steps": n_steps_of(duration, dt)}
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, _cache_in(Path(tmp) / "cache"):
         path = Path(tmp) / "bench.yaml"
         # the direct path is the compressible tanks' (sound speed of oil): the modal one needs c = ∞
         c = ".inf" if solver == "modal" else "1400.0"
