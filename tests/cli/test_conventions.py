@@ -36,6 +36,13 @@ def slosh(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
     )
 
 
+def python(code: str, env: dict = ENV) -> subprocess.CompletedProcess:
+    """``code`` run by this interpreter in a fresh process (``python -c``)."""
+    return subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120
+    )
+
+
 def write(tmp_path: Path, text: str = CASE) -> Path:
     p = tmp_path / "case.yaml"
     p.write_text(text)
@@ -90,12 +97,10 @@ def test_the_executable_ends_with_the_heap_frozen_and_its_exit_handlers_run(tmp_
         f"sys.argv = ['slosh', 'check', {str(write(tmp_path))!r}]\n"
         "cli.run()\n"
     )
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=ENV,
-                       timeout=120)  # fmt: skip
+    r = python(code)
     assert r.returncode == 0, r.stderr
     assert "ok: 'conv' is a valid case" in r.stdout and r.stdout.rstrip().endswith("frozen True")
-    bad = subprocess.run([sys.executable, "-c", code.replace("case.yaml", "nope.yaml")],
-                         capture_output=True, text=True, env=ENV, timeout=120)  # fmt: skip
+    bad = python(code.replace("case.yaml", "nope.yaml"))
     assert bad.returncode == 2 and "case file not found" in bad.stderr
 
 
@@ -181,9 +186,7 @@ def test_a_command_whose_module_fails_to_import_says_so():
         "assert main(['-h']) == 0\n"
         "sys.exit(main(['plot', 'x.h5', '-o', 'y']))\n"
     )
-    r = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, env=ENV, timeout=120
-    )
+    r = python(code)
     assert r.returncode == 1, r.stderr
     assert "command 'plot' is unavailable: importing slosh_cli.cli.plot failed" in r.stderr
     assert "ModuleNotFoundError" in r.stderr
@@ -205,9 +208,7 @@ def test_a_named_command_imports_its_own_module_alone():
         "print(sorted(m for m in sys.modules if m.startswith('slosh_cli.cli.')))\n"
         "assert main(['check', 'nope.yaml']) == 2\n"
     )
-    r = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, env=ENV, timeout=120
-    )
+    r = python(code)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.strip().splitlines()
     assert lines[0] == "['slosh_cli.cli.check'] False", lines[0]
@@ -225,9 +226,7 @@ def test_a_sweep_imports_no_other_command():
         "assert main(['sweep', 'nope.yaml', '--set', 'simulation.dt=0.01,0.02']) == 2\n"
         "print(sorted(m for m in sys.modules if m.startswith('slosh_cli.cli.')))\n"
     )
-    r = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, env=ENV, timeout=120
-    )
+    r = python(code)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == "['slosh_cli.cli.options', 'slosh_cli.cli.sweep']", r.stdout
 
@@ -246,8 +245,7 @@ def test_the_help_lists_every_command_without_importing_the_solvers():
         "             or m.split('.')[0] in heavy))\n"
     )
     env = {**ENV, "COLUMNS": "200"}
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
-                       timeout=120)  # fmt: skip
+    r = python(code, env)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip().splitlines()[-1] == "[]"
     assert set(SUMMARY) == set(COMMANDS)
