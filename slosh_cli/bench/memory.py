@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import resource
+import sys
 
 
 def peak_rss_mib() -> float:
@@ -21,7 +22,5 @@ def peak_rss_mib() -> float:
                     return int(line.split()[1]) / 1024.0
     except OSError:
         pass
-    import sys
-
     r = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return r / 2**20 if sys.platform == "darwin" else r / 1024.0
