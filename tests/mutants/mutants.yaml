@@ -211,6 +211,12 @@
   replacement: "cols.append([c, s, -lx * s - ly * c])"
   physics: "yaw moment arm +l_x Y of a thrust component in the allocation matrix B (Fossen §11.2)"
   tests: [tests/vessel/test_allocation.py]
+- name: allocation-effort-equal-weights
+  file: slosh_cli/vessel/allocation.py
+  original: "EFFORT_STEP = 0.01"
+  replacement: "EFFORT_STEP = 0.0"
+  physics: "unequal L1 weights of the extended components: one optimum of the saturated program (twin stern azimuths otherwise leave an edge of optima)"
+  tests: [tests/vessel/test_allocation.py, tests/kernels/test_alloc_lp.py]
 - name: thruster-force-yaw-arm
   file: slosh_cli/vessel/thrusters.py
   original: "Wx[:, 0], Wx[:, 4], Wx[:, 5] = 1.0, lz, -pos[:, 1]"
