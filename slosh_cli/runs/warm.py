@@ -182,6 +182,10 @@ GROUPS = {
 #: The compiled entry points of the runs (each compiled with its callees): the vessel step loop
 #: (ship alone, DP, linear tanks), the nonlinear coupled march, the nonlinear tank's step.
 ENTRY_POINTS = (compiled.march_steps, nonlinear_coupled.march_mixed, nonlinear_tank.advance)
+#: The entry point of every linear time-domain run (ship alone, DP, linear tanks): the one a
+#: sweep's worker server loads before it forks the workers (:mod:`slosh_cli.sweep.preload`).
+#: A nonlinear run loads its kernels from the cache at its first call (0.06–0.16 s each).
+LINEAR_ENTRY_POINTS = ENTRY_POINTS[:1]
 
 
 def _cache_index(kernel) -> dict:
