@@ -18,6 +18,10 @@ coarser tank mesh (1.5 m) and Hs = 1, 1.5, …, 4.5 m (``--set environment.waves
   overhead per case, (1-worker sweep − reference) / 8 (target < 0.5 s): the validation and
   checks of every case, the worker server's start, the kernel warm-up, the dispatch, the
   statistics and the summary;
+* the same two speed-ups from each sweep's best time over the rounds (its least disturbed run,
+  the figure ``timeit`` takes): on a shared host whose speed drifts over seconds, a round whose
+  two sweeps fell in different phases gives a ratio that says more about the host than the
+  sweep (rounds of one run of the bench on 2026-12-25: 1.46–1.99);
 * that the two sweeps' results agree (``slosh compare``);
 * what the machine gives at the time: the load average before and after, and the speed-up of
   a pure-Python loop on 2 processes against 1 (the same 8 pieces of work): the speed-up a
@@ -51,7 +55,7 @@ CASE = Path(__file__).resolve().parents[2] / "cases" / "supply80_coupled_tank.ya
 AXIS = "environment.waves.hs=1:4.5:0.5"
 N_CASES = 8
 #: pairs of sweeps (1 worker, 2 workers) run in turn; the median pair's figures are printed
-REPEATS = 3
+REPEATS = 5
 
 
 def _write_case(folder: Path, duration: float) -> Path:
@@ -143,6 +147,7 @@ def bench_sweep(duration: float = 400.0, repeats: int = REPEATS) -> dict:
         k = int(np.argsort(ratios)[len(ratios) // 2])  # the round of the median ratio
         t1, t2, _ = rounds[k]
         kc = int(np.argsort(per_core)[len(per_core) // 2])
+        best = np.nanmin(np.array(rounds), axis=0)  # each sweep's least disturbed run
         same = subprocess.run(
             [slosh, "compare", str(tmp / "w2-0"), str(tmp / "w1-0")],
             capture_output=True,
@@ -162,6 +167,9 @@ def bench_sweep(duration: float = 400.0, repeats: int = REPEATS) -> dict:
         "workers1_one_core_s": rounds[kc][2],
         "speedup_over_one_core": per_core[kc],
         "speedups_over_one_core": per_core,
+        "best_s": tuple(best),
+        "best_speedup_over_one_core": best[2] / best[1],
+        "best_speedup": best[0] / best[1],
         "overhead_per_case_s": (t1 - t_seq) / N_CASES,
         "identical": same.returncode == 0,
     }
@@ -183,6 +191,10 @@ def bench_sweep(duration: float = 400.0, repeats: int = REPEATS) -> dict:
     print(f"  speed-up of 2 workers over 1 worker on both cores (its cases pipelined on two "
           f"threads; at most 2 / 1.7): {res['speedup']:.2f}x (each round: "
           f"{', '.join(f'{r:.2f}' for r in ratios)})")  # fmt: skip
+    print(f"  the best of the {len(rounds)} rounds (each sweep's least disturbed run, as timeit "
+          f"takes it): --workers 1 {best[0]:.1f} s, --workers 2 {best[1]:.1f} s, --workers 1 on "
+          f"one processor {best[2]:.1f} s; speed-up over one core {best[2] / best[1]:.2f}x, over "
+          f"both cores {best[0] / best[1]:.2f}x")  # fmt: skip
     print(
         f"  sweep machinery overhead per case: {res['overhead_per_case_s']:.2f} s (target < 0.5 s)"
     )
