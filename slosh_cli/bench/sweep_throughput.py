@@ -54,7 +54,8 @@ from slosh_cli.sweep.spec import build_cases, make_spec, parse_set
 CASE = Path(__file__).resolve().parents[2] / "cases" / "supply80_coupled_tank.yaml"
 AXIS = "environment.waves.hs=1:4.5:0.5"
 N_CASES = 8
-#: pairs of sweeps (1 worker, 2 workers) run in turn; the median pair's figures are printed
+#: rounds of sweeps (1 worker, 2 workers, 1 worker on one processor) run in turn; the median
+#: round's figures are printed, and each sweep's best
 REPEATS = 5
 
 

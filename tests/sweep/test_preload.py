@@ -1,5 +1,6 @@
 """What the server of a sweep's local workers loads before it forks them
-(slosh_cli/sweep/preload.py): every run module, the cached kernels, and then a frozen heap."""
+(slosh_cli/sweep/preload.py): every run module, the linear runs' cached kernel, and then a
+frozen heap."""
 
 from __future__ import annotations
 
@@ -31,10 +32,10 @@ print("parent frozen", gc.get_freeze_count())
 def test_a_worker_is_forked_from_a_frozen_heap_that_holds_the_run_modules():
     """A worker forked from the server (``workers.context``) starts with the run modules
     imported, the linear runs' kernel in memory when numba's cache holds it, and the server's
-    heap frozen (``gc.freeze`` after the preload): the collector of
-    the worker and of the server skips the library's objects, and the server's end after a
-    sweep does not collect them all again (docs/performance.md "The end of a process"). The
-    process that asked for the worker keeps its own heap as it was."""
+    heap frozen (``gc.freeze`` after the preload): the collector of the worker and of the
+    server skips the library's objects, and the server's end after a sweep does not collect
+    them all again (docs/performance.md "The end of a process"). The process that asked for
+    the worker keeps its own heap as it was."""
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
     r = subprocess.run([sys.executable, "-c", CODE], capture_output=True, text=True, env=env,
                        timeout=300)  # fmt: skip
