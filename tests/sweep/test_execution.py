@@ -312,6 +312,36 @@ def test_a_sweep_of_coupled_cases_and_of_rao(tmp_path):
     assert r["statistics"]["mpm_3h"][0, j] == st["coupled"]["mpm_3h"][3]
 
 
+def test_consistency_a_sweep_of_nonlinear_coupled_cases_equals_their_runs(tmp_path, capsys):
+    """A coupled case with its tank nonlinear, swept over Hs on 2 local workers: the workers'
+    server preloads only the linear runs' kernel (slosh_cli/sweep/preload.py), so each worker
+    reads the nonlinear ones at its first case. Every summary value equals (exactly) the
+    statistics of `slosh run` of that case's YAML."""
+    text = write_ship(tmp_path).read_text().replace("outputs: {plots: false}\n", "")
+    text += (
+        "tanks:\n  - name: cargo\n    geometry: {type: rectangular, length: 10.0, width: 8.0,"
+        " height: 4.0}\n    fill: 0.5\n    model: nonlinear\n    position: [0.0, 0.0, 1.0]\n"
+        "    probes: [[0.0, 3.9]]\noutputs: {plots: false}\n"
+    )
+    case = tmp_path / "nonlinear.yaml"
+    case.write_text(text)
+    out = tmp_path / "n"
+    assert _sweep(case, "--set", "environment.waves.hs=0.5,1", "-o", out, "-j", "2") == 0
+    s = read_summary(out)
+    assert s["status"] == ["complete"] * 2
+    assert "tanks.cargo.probe_0.elevation" in s["quantities"]
+    for i, h in enumerate(s["hash"]):
+        with h5py.File(out / CASES / f"{h}.h5") as f:
+            text = f.attrs["case_yaml"]
+            assert f["tanks/cargo"].attrs["model"].startswith("nonlinear")
+        alone = tmp_path / f"alone{i}.yaml"
+        alone.write_text(text)
+        assert main(["run", str(alone), "-o", str(tmp_path / "alone"), "-q"]) == 0
+        assert _same(_row(s, i), _stats_table(tmp_path / "alone" / "ship.h5"))
+        (tmp_path / "alone" / "ship.h5").unlink()
+    capsys.readouterr()
+
+
 def test_the_warm_up_runs_only_on_a_cold_kernel_cache(tmp_path, monkeypatch):
     """The parent's warm-up run (a shortened first case of each compiled kind) is there so that
     workers started together do not compile the kernels at once; with the kernels in numba's
