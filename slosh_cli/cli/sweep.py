@@ -158,11 +158,13 @@ def sweep(
     state: dict = {}
 
     def on_plan(n_run: int, n_skip: int) -> None:
-        where = (
-            f"the Dask cluster at {scheduler}"
-            if scheduler
-            else (f"{min(workers or cores(), max(n_run, 1))} local worker(s)")
-        )
+        n_local = min(workers or cores(), max(n_run, 1))
+        where = f"the Dask cluster at {scheduler}" if scheduler else f"{n_local} local worker(s)"
+        if not scheduler and n_local > cores():
+            print(f"warning: {n_local} local workers on {cores()} processor(s): they share them, "
+                  f"so each case takes longer and the sweep runs no faster than on {cores()}, "
+                  "while each worker holds its case in memory at once (--workers, default: "
+                  "the processors)", file=sys.stderr)  # fmt: skip
         console.print(
             f"{len(cases)} case(s) ({n_points} point(s) x {spec.seeds} seed(s)): "
             f"{n_skip} finished before, {n_run} to run on {where}"

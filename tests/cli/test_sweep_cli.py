@@ -105,3 +105,18 @@ def test_seeds_need_random_input(tmp_path, capsys):
     case = write_tank(tmp_path)
     assert main(["sweep", str(case), "--seeds", "3", "--dry-run"]) == 2
     assert "no random input" in capsys.readouterr().err
+
+
+def test_more_workers_than_processors_is_a_warning(tmp_path, capsys, monkeypatch):
+    """--workers above the processors the process may run on: the sweep runs, and says that
+    its workers share them (no faster, each holding a case in memory)."""
+    import slosh_cli.cli.sweep as cli_sweep
+
+    monkeypatch.setattr(cli_sweep, "cores", lambda: 1)
+    case = write_tank(tmp_path, duration=0.4)
+    args = ["sweep", str(case), "--set", "tanks.0.fill=0.3,0.5", "--no-plots", "-q"]
+    assert main([*args, "-o", str(tmp_path / "two"), "-j", "2"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: 2 local workers on 1 processor(s)" in err and "--workers" in err
+    assert main([*args, "-o", str(tmp_path / "one"), "-j", "1"]) == 0
+    assert "local workers on" not in capsys.readouterr().err
