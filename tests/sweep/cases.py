@@ -40,3 +40,16 @@ def write_ship(folder: Path, name: str = "ship.yaml") -> Path:
     p = Path(folder) / name
     p.write_text(SHIP)
     return p
+
+
+def write_coupled(folder: Path, tank_key: str = "mesh: {size: 1.0}", name: str = "coupled.yaml"):
+    """:data:`SHIP` carrying a 10 × 8 × 4 m tank half full with one probe; ``tank_key``: one
+    more key of the tank (its YAML line)."""
+    text = SHIP.replace("outputs: {plots: false}\n", "") + (
+        "tanks:\n  - name: cargo\n    geometry: {type: rectangular, length: 10.0, width: 8.0,"
+        f" height: 4.0}}\n    fill: 0.5\n    position: [0.0, 0.0, 1.0]\n    {tank_key}\n"
+        "    probes: [[0.0, 3.9]]\noutputs: {plots: false}\n"
+    )
+    p = Path(folder) / name
+    p.write_text(text)
+    return p

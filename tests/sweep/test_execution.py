@@ -23,7 +23,7 @@ from slosh_cli.cli import main
 from slosh_cli.io.summary import STATISTICS, statistics
 from slosh_cli.io.sweep_files import read_summary
 from slosh_cli.sweep.execution import CASES, WORK
-from tests.sweep.cases import write_ship, write_tank
+from tests.sweep.cases import write_coupled, write_ship, write_tank
 
 SLOSH = Path(sys.executable).with_name("slosh")
 ENV = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
@@ -46,6 +46,19 @@ def _row(summary, i) -> dict:
 
 def _same(a: dict, b: dict) -> bool:
     return a.keys() == b.keys() and all(np.array_equal(a[k], b[k], equal_nan=True) for k in a)
+
+
+def _each_case_equals_its_run(summary, out: Path, tmp_path: Path, stem: str) -> None:
+    """Every summary row of the sweep in ``out`` equals (exactly) the statistics of `slosh run`
+    of that case's resolved YAML (its file's ``case_yaml``), written to ``<stem>.h5``."""
+    for i, h in enumerate(summary["hash"]):
+        with h5py.File(out / CASES / f"{h}.h5") as f:
+            text = f.attrs["case_yaml"]
+        alone = tmp_path / f"alone{i}.yaml"
+        alone.write_text(text)
+        assert main(["run", str(alone), "-o", str(tmp_path / "alone"), "-q"]) == 0
+        assert _same(_row(summary, i), _stats_table(tmp_path / "alone" / f"{stem}.h5"))
+        (tmp_path / "alone" / f"{stem}.h5").unlink()
 
 
 def test_consistency_a_2x3_sweep_equals_six_separate_runs(tmp_path, capsys):
@@ -74,14 +87,9 @@ def test_consistency_a_2x3_sweep_equals_six_separate_runs(tmp_path, capsys):
     assert sorted(f.stem for f in files) == sorted(s["hash"])
     for i, h in enumerate(s["hash"]):
         with h5py.File(out / CASES / f"{h}.h5") as f:
-            text = f.attrs["case_yaml"]
             params = json.loads(f.attrs["sweep_params"])
         assert params == {k: s["params"][k][i] for k in s["keys"]}
-        alone = tmp_path / f"alone{i}.yaml"
-        alone.write_text(text)
-        assert main(["run", str(alone), "-o", str(tmp_path / "alone"), "-q"]) == 0
-        assert _same(_row(s, i), _stats_table(tmp_path / "alone" / "tiny.h5"))
-        (tmp_path / "alone" / "tiny.h5").unlink()
+    _each_case_equals_its_run(s, out, tmp_path, "tiny")
     capsys.readouterr()
     csv = (out / "summary.csv").read_text().splitlines()
     assert len(csv) == 7 and csv[0].startswith("hash,status,point,realisation,seed,tanks.0.fill")
@@ -288,14 +296,7 @@ def test_seeds_of_a_ship_give_point_means_and_spreads(tmp_path):
 def test_a_sweep_of_coupled_cases_and_of_rao(tmp_path):
     """A coupled ship-tank case swept over the filling (time domain), and the same through
     `slosh rao` (--rao): the rao summary holds the file's own spectral statistics."""
-    text = write_ship(tmp_path).read_text().replace("outputs: {plots: false}\n", "")
-    text += (
-        "tanks:\n  - name: cargo\n    geometry: {type: rectangular, length: 10.0, width: 8.0,"
-        " height: 4.0}\n    fill: 0.5\n    position: [0.0, 0.0, 1.0]\n    mesh: {size: 1.0}\n"
-        "    probes: [[0.0, 3.9]]\noutputs: {plots: false}\n"
-    )
-    case = tmp_path / "coupled.yaml"
-    case.write_text(text)
+    case = write_coupled(tmp_path)
     out = tmp_path / "c"
     assert _sweep(case, "--set", "tanks.0.fill=0.3,0.6", "-o", out) == 0
     s = read_summary(out)
@@ -317,28 +318,16 @@ def test_consistency_a_sweep_of_nonlinear_coupled_cases_equals_their_runs(tmp_pa
     server preloads only the linear runs' kernel (slosh_cli/sweep/preload.py), so each worker
     reads the nonlinear ones at its first case. Every summary value equals (exactly) the
     statistics of `slosh run` of that case's YAML."""
-    text = write_ship(tmp_path).read_text().replace("outputs: {plots: false}\n", "")
-    text += (
-        "tanks:\n  - name: cargo\n    geometry: {type: rectangular, length: 10.0, width: 8.0,"
-        " height: 4.0}\n    fill: 0.5\n    model: nonlinear\n    position: [0.0, 0.0, 1.0]\n"
-        "    probes: [[0.0, 3.9]]\noutputs: {plots: false}\n"
-    )
-    case = tmp_path / "nonlinear.yaml"
-    case.write_text(text)
+    case = write_coupled(tmp_path, "model: nonlinear", "nonlinear.yaml")
     out = tmp_path / "n"
     assert _sweep(case, "--set", "environment.waves.hs=0.5,1", "-o", out, "-j", "2") == 0
     s = read_summary(out)
     assert s["status"] == ["complete"] * 2
     assert "tanks.cargo.probe_0.elevation" in s["quantities"]
-    for i, h in enumerate(s["hash"]):
+    for h in s["hash"]:
         with h5py.File(out / CASES / f"{h}.h5") as f:
-            text = f.attrs["case_yaml"]
             assert f["tanks/cargo"].attrs["model"].startswith("nonlinear")
-        alone = tmp_path / f"alone{i}.yaml"
-        alone.write_text(text)
-        assert main(["run", str(alone), "-o", str(tmp_path / "alone"), "-q"]) == 0
-        assert _same(_row(s, i), _stats_table(tmp_path / "alone" / "ship.h5"))
-        (tmp_path / "alone" / "ship.h5").unlink()
+    _each_case_equals_its_run(s, out, tmp_path, "ship")
     capsys.readouterr()
 
 
