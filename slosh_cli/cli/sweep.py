@@ -158,11 +158,12 @@ def sweep(
     state: dict = {}
 
     def on_plan(n_run: int, n_skip: int) -> None:
-        n_local = min(workers or cores(), max(n_run, 1))
+        n_cores = cores()
+        n_local = min(workers or n_cores, max(n_run, 1))
         where = f"the Dask cluster at {scheduler}" if scheduler else f"{n_local} local worker(s)"
-        if not scheduler and n_local > cores():
-            print(f"warning: {n_local} local workers on {cores()} processor(s): they share them, "
-                  f"so each case takes longer and the sweep runs no faster than on {cores()}, "
+        if not scheduler and n_local > n_cores:
+            print(f"warning: {n_local} local workers on {n_cores} processor(s): they share them, "
+                  f"so each case takes longer and the sweep runs no faster than on {n_cores}, "
                   "while each worker holds its case in memory at once (--workers, default: "
                   "the processors)", file=sys.stderr)  # fmt: skip
         console.print(
