@@ -8,9 +8,13 @@ imports the library itself (:func:`slosh_cli.__main__.main`), and
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import multiprocessing as mp
 import os
+import sys
+import threading
+from typing import NoReturn
 
 #: The module the server imports before it forks a worker: every run module, and the compiled
 #: kernels numba's disk cache holds.
@@ -18,6 +22,9 @@ PRELOAD = "slosh_cli.sweep.preload"
 #: Thread-pool sizes of the numerical libraries, read when they load: a local worker gets one
 #: thread each unless the user set them (N workers on N cores; more would oversubscribe them).
 THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+#: Set to "1" in the environment the server starts with (:func:`server_environment`): its
+#: preload then ends it without the interpreter's tear-down (:func:`end_on_exit`).
+SERVER_ENV = "SLOSH_WORKER_SERVER"
 
 
 def cores() -> int:
@@ -33,11 +40,12 @@ def cores() -> int:
 
 
 @contextlib.contextmanager
-def one_thread_each():
-    """Set the unset :data:`THREAD_VARS` to 1 in this process's environment while a worker (or
-    the server it is forked from) starts, so that it loads OpenBLAS with one thread; restored
-    afterwards (the parent's own libraries are loaded already)."""
-    added = [v for v in THREAD_VARS if v not in os.environ]
+def server_environment():
+    """The environment a worker (or the server it is forked from) starts with, in this
+    process's while it starts, restored afterwards (the parent's own libraries are loaded
+    already): the unset :data:`THREAD_VARS` set to 1, so that it loads OpenBLAS with one
+    thread, and :data:`SERVER_ENV`."""
+    added = [v for v in (*THREAD_VARS, SERVER_ENV) if v not in os.environ]
     for v in added:
         os.environ[v] = "1"
     try:
@@ -45,6 +53,39 @@ def one_thread_each():
     finally:
         for v in added:
             os.environ.pop(v, None)
+
+
+def _flush_and_leave(code: int) -> NoReturn:
+    for stream in (sys.stdout, sys.stderr, sys.__stdout__, sys.__stderr__):
+        with contextlib.suppress(Exception):
+            stream.flush()
+    os._exit(code)
+
+
+def end_process(code: int) -> NoReturn:
+    """End this process with exit status ``code`` as the interpreter would, but without its
+    tear-down: run the ``atexit`` handlers, flush the standard streams, then ``os._exit``.
+    The tear-down (every module's namespace cleared, the cycle collector run over the
+    library) frees memory the system takes back anyway; it took 0.04–0.08 s of the ``slosh``
+    process's end, after its last output (docs/performance.md "The end of a process"). With a
+    thread other than the main one still running (which the interpreter would wait for),
+    ``SystemExit(code)`` instead: the ordinary end."""
+    if any(t.is_alive() and not t.daemon for t in threading.enumerate()
+           if t is not threading.main_thread()):  # fmt: skip
+        raise SystemExit(code)
+    atexit._run_exitfuncs()
+    _flush_and_leave(code)
+
+
+def end_on_exit() -> None:
+    """Make this process's end skip the interpreter's tear-down (:func:`end_process`) from
+    now on: an ``atexit`` handler that flushes the standard streams and leaves with status 0.
+    Registered before the handlers of the modules imported after it, it runs after them
+    (``atexit`` calls the last registered first); those registered before it are skipped. For
+    the worker server (:mod:`slosh_cli.sweep.preload`), whose handlers before its preload are
+    the standard library's and have nothing to do in it; its end follows the sweep's parent's
+    (``multiprocessing.forkserver``) and held the sweep's output pipes open 0.06 s more."""
+    atexit.register(_flush_and_leave, 0)
 
 
 def context():
@@ -67,7 +108,7 @@ def prestart() -> None:
     if ctx.get_start_method() == "forkserver":
         from multiprocessing import forkserver
 
-        with contextlib.suppress(Exception), one_thread_each():
+        with contextlib.suppress(Exception), server_environment():
             forkserver.ensure_running()
 
 

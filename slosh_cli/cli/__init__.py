@@ -39,6 +39,7 @@ from slosh_cli.constants import __version__
 from slosh_cli.errors import SloshInputError, SloshRunError
 from slosh_cli.io import interrupts
 from slosh_cli.io.hdf5 import abort_active, unclosed
+from slosh_cli.workers import end_process
 
 app = typer.Typer(
     name="slosh",
@@ -296,15 +297,17 @@ def run() -> None:
     filled up inside its write: :func:`slosh_cli.io.hdf5.unclosed`) would crash the library's
     clean-up at exit: the process then ends without it, keeping the exit code.
 
-    Any other command ends with the collector's heap frozen (``gc.freeze``): the interpreter's
-    tear-down of its modules otherwise runs the cycle collector over every object the library
-    and numba's loaded kernels hold, 0.4–0.7 s of every command (docs/performance.md "The end
-    of a process"); the exit handlers, the joins of threads and the flushes of files run as
-    before."""
+    Any other command ends without the interpreter's tear-down of its modules
+    (:func:`slosh_cli.workers.end_process`: the exit handlers run, the standard streams are
+    flushed, then ``os._exit``), which freed memory the system takes back anyway and took
+    0.03–0.05 s after the last output (docs/performance.md "The end of a process"). Where a
+    thread still runs, the ordinary end, with the collector's heap frozen (``gc.freeze``):
+    the tear-down then does not run the cycle collector over every object the library and
+    numba's loaded kernels hold (0.4–0.7 s)."""
     code = main()
     if unclosed():
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(code)
     gc.freeze()
-    sys.exit(code)
+    end_process(code)

@@ -94,7 +94,7 @@ from slosh_cli.runs.frequency import rao_case
 from slosh_cli.runs.warm import cache_is_warm
 from slosh_cli.sweep.summary import summarise_sweep
 from slosh_cli.workers import context as worker_context
-from slosh_cli.workers import cores, one_thread_each
+from slosh_cli.workers import cores, server_environment
 
 #: Sub-folders and files of a sweep folder (module docstring).
 CASES, WORK, MANIFEST, LOG, TOKEN, LOCK = (
@@ -451,7 +451,7 @@ class _Worker:
         self.conn = parent
         self.proc = ctx.Process(target=_worker_main, args=(child, main_pid, pipeline),
                                 daemon=True, name="slosh-sweep-worker")  # fmt: skip
-        with one_thread_each():
+        with server_environment():
             self.proc.start()
         child.close()
         self.task: dict | None = None

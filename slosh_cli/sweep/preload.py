@@ -17,14 +17,22 @@ the cycle collector of the server and of every worker forked from it skips the l
 objects and the loaded kernels (≈ 1.4 × 10⁵) from then on, and the server's own end, after the
 sweep's last worker, takes ≈ 0.1 s instead of ≈ 0.6 s (the tear-down of its modules ran the
 collector over all of them, and held the sweep's output pipes open meanwhile:
-docs/performance.md "The end of a process")."""
+docs/performance.md "The end of a process"). In the server (:data:`slosh_cli.workers.SERVER_ENV`
+set), that end also skips the tear-down of its modules (:func:`slosh_cli.workers.end_on_exit`,
+first, so that the handlers of the library run before it): ≈ 0.02 s instead of ≈ 0.08 s."""
 
 from __future__ import annotations
 
 import gc
+import os
 
-from slosh_cli.runs.warm import LINEAR_ENTRY_POINTS, load_cached
-from slosh_cli.sweep import execution  # noqa: F401 - imported for the workers: every run module
+from slosh_cli.workers import SERVER_ENV, end_on_exit
+
+if os.environ.get(SERVER_ENV) == "1":
+    end_on_exit()
+
+from slosh_cli.runs.warm import LINEAR_ENTRY_POINTS, load_cached  # noqa: E402
+from slosh_cli.sweep import execution  # noqa: E402,F401 - for the workers: every run module
 
 LOADED = load_cached(LINEAR_ENTRY_POINTS)
 gc.freeze()

@@ -86,10 +86,10 @@ def test_exit_codes_through_the_executable(tmp_path):
 
 
 def test_the_executable_ends_with_the_heap_frozen_and_its_exit_handlers_run(tmp_path):
-    """The console entry point (``cli.run``) freezes the collector's heap before it exits, so
-    that the interpreter's tear-down does not collect every object of the library and of the
-    loaded kernels (docs/performance.md "The end of a process"); it keeps the command's exit
-    code, runs the exit handlers and flushes what was printed."""
+    """The console entry point (``cli.run``) ends without the interpreter's tear-down
+    (``workers.end_process``: tests/test_workers.py) and with the collector's heap frozen (for
+    the ordinary end, where a thread still runs): docs/performance.md "The end of a process".
+    It keeps the command's exit code, runs the exit handlers and flushes what was printed."""
     code = (
         "import atexit, gc, sys\n"
         "from slosh_cli import cli\n"
@@ -97,10 +97,11 @@ def test_the_executable_ends_with_the_heap_frozen_and_its_exit_handlers_run(tmp_
         f"sys.argv = ['slosh', 'check', {str(write(tmp_path))!r}]\n"
         "cli.run()\n"
     )
-    r = python(code)
+    buffered = {k: v for k, v in ENV.items() if k != "PYTHONUNBUFFERED"}  # stdout held
+    r = python(code, buffered)
     assert r.returncode == 0, r.stderr
     assert "ok: 'conv' is a valid case" in r.stdout and r.stdout.rstrip().endswith("frozen True")
-    bad = python(code.replace("case.yaml", "nope.yaml"))
+    bad = python(code.replace("case.yaml", "nope.yaml"), buffered)
     assert bad.returncode == 2 and "case file not found" in bad.stderr
 
 
