@@ -10,8 +10,10 @@ per tank as in tank-only runs, and ``/coupling``; :mod:`slosh_cli.layout`).
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
+import threading
 import time
 import warnings
 from collections.abc import Callable
@@ -25,6 +27,7 @@ from slosh_cli.environment.wind import relative_wind, wind_load
 from slosh_cli.errors import SloshDivergenceError, SloshRunError
 from slosh_cli.io.hdf5 import ResultWriter
 from slosh_cli.kernels import nonlinear_coupled as nc
+from slosh_cli.kernels import step as kernel_step
 from slosh_cli.kernels.closed_loop import DPControl, axis_capacity, thrust_load_history
 from slosh_cli.kernels.step import Kernel, StepLoads, _wave_columns, lf_pose, linear_step
 from slosh_cli.kernels.vessel import split_lf_wf
@@ -313,27 +316,31 @@ def run_coupled_case(case, out_path, progress=None, *, base_dir=None) -> Path:
                 raise
             w.append(t, rows)
 
-        H = simulate_coupled(case, cb, base_dir=base_dir, setup=setup, sink=sink)
-        lf = "vessel/eta_lf" if "vessel/eta_lf" in w.file else "vessel/eta"
-        # the LF heading alone (one column, not the 6 of the whole history: docs/performance.md)
-        for msg in heading_warnings(case, w.file["time"][:], w.file[lf][:, 5]):
-            w.warn(msg)
-        write_point_histories(w, case)
-        w.file.attrs.update(H.pop("ship"))
-        g = w.file.require_group("coupling")
-        for k, v in H["attrs"].items():
-            g.attrs[k] = v
-        for name, (tattrs, verdict) in H.get("verdicts", {}).items():
-            for k, v in tattrs.items():
-                w.file[f"tanks/{name}"].attrs[k] = v
-            for msg in verdict.warnings:
-                w.warn(f"tank {name!r} (nonlinear model): {msg}")
-        if H.get("stopped") is not None:
-            name, msg = H["stopped"]
-            raise SloshRunError(f"tank {name!r}: the nonlinear model stops: {msg}")
+        reference = None
         if case.outputs.uncoupled_reference and setup.coupled:
-            ref = setup.frozen() if nonlin else setup
-            _write_uncoupled_reference(w, case, ref, base_dir)
+            reference = UncoupledReference(case, setup.frozen() if nonlin else setup, base_dir)
+        # beside the coupled march when the cores allow; stopped if anything below fails
+        with reference if reference is not None else contextlib.nullcontext():
+            H = simulate_coupled(case, cb, base_dir=base_dir, setup=setup, sink=sink)
+            lf = "vessel/eta_lf" if "vessel/eta_lf" in w.file else "vessel/eta"
+            # the LF heading alone (one column, not the 6 of the whole history: docs/performance.md)
+            for msg in heading_warnings(case, w.file["time"][:], w.file[lf][:, 5]):
+                w.warn(msg)
+            write_point_histories(w, case)
+            w.file.attrs.update(H.pop("ship"))
+            g = w.file.require_group("coupling")
+            for k, v in H["attrs"].items():
+                g.attrs[k] = v
+            for name, (tattrs, verdict) in H.get("verdicts", {}).items():
+                for k, v in tattrs.items():
+                    w.file[f"tanks/{name}"].attrs[k] = v
+                for msg in verdict.warnings:
+                    w.warn(f"tank {name!r} (nonlinear model): {msg}")
+            if H.get("stopped") is not None:
+                name, msg = H["stopped"]
+                raise SloshRunError(f"tank {name!r}: the nonlinear model stops: {msg}")
+            if reference is not None:
+                reference.write(w)
         for name, (sattrs, _) in screened.items():
             w.file[f"tanks/{name}"].attrs.update(sattrs)
         if "setpoint" in H:  # DP: the histories came with the rows (streamed), the statics here
@@ -399,25 +406,87 @@ def _non_finite_stop(bad, dt, every, i, vr, trs, emit) -> str:
     return msg
 
 
-def _write_uncoupled_reference(w, case, setup, base_dir) -> None:
+class _Stopped(Exception):
+    """Raised in the uncoupled reference's march to end it (:meth:`UncoupledReference.stop`)."""
+
+
+class UncoupledReference:
     """``/vessel_uncoupled/eta`` (and ``nu``): the same ship in the same sea carrying its liquids
     frozen and nothing from the tanks (the paper's uncoupled comparison), on the same time rows
-    and with the same integrator, at the cost of a ship-only run."""
-    frozen = dataclasses.replace(setup, p=setup.p_frozen, runs=[], tanks=None, coupled=False)
-    sim = case.simulation
-    kept = {k: np.empty((n_steps_of(sim.duration, sim.dt) // sim.output_every + 1, 6))
-            for k in ("eta", "nu")}  # fmt: skip
-    done = [0]
+    and with the same integrator, at the cost of a ship-only run (≈ half the coupled march's).
 
-    def sink(t, vrows, tank_rows, tank_fields):  # its motion alone, not every history of a run
-        i0, i1 = done[0], done[0] + len(t)
-        for k, a in kept.items():
+    :meth:`start` runs it in a thread beside the coupled march when a run has the cores to
+    itself (:data:`slosh_cli.kernels.step.PIPELINE`; its compiled loop releases the GIL), and
+    :meth:`write` waits for it; ``with`` it, it is started, and stopped at its next block of
+    rows if the block fails (:meth:`stop`). Otherwise (the workers of a local sweep, sharing
+    the cores) :meth:`write` runs it then, after the march. The same numbers either way: its
+    own state, the set-up only read (tests/runs/test_coupled.py)."""
+
+    def __init__(self, case, setup, base_dir):
+        self.case = case
+        self.setup = dataclasses.replace(setup, p=setup.p_frozen, runs=[], tanks=None,
+                                         coupled=False)  # fmt: skip
+        self.base_dir = base_dir
+        sim = case.simulation
+        n_rows = n_steps_of(sim.duration, sim.dt) // sim.output_every + 1
+        self.kept = {k: np.empty((n_rows, 6)) for k in ("eta", "nu")}
+        self.done = 0
+        self._halt = threading.Event()
+        self._thread: threading.Thread | None = None
+        self._error: BaseException | None = None
+
+    def _sink(self, t, vrows, tank_rows, tank_fields) -> None:
+        if self._halt.is_set():
+            raise _Stopped
+        i0, i1 = self.done, self.done + len(t)
+        for k, a in self.kept.items():  # its motion alone, not every history of a run
             a[i0:i1] = vrows[k]
-        done[0] = i1
+        self.done = i1
 
-    simulate_coupled(case, None, base_dir=base_dir, setup=frozen, sink=sink, dp_histories=False)
-    for k in ("eta", "nu"):
-        w.add_static(f"vessel_uncoupled/{k}", kept[k][: done[0]])
+    def _run(self) -> None:
+        simulate_coupled(self.case, None, base_dir=self.base_dir, setup=self.setup,
+                         sink=self._sink, dp_histories=False)  # fmt: skip
+
+    def _run_caught(self) -> None:
+        try:
+            self._run()
+        except _Stopped:
+            pass
+        except BaseException as exc:  # raised again by write(), in the caller's thread
+            self._error = exc
+
+    def start(self) -> None:
+        """Run it in a thread now, if a run has the cores to itself (class docstring)."""
+        if kernel_step.PIPELINE:
+            self._thread = threading.Thread(target=self._run_caught, daemon=True,
+                                            name="slosh-uncoupled-reference")  # fmt: skip
+            self._thread.start()
+
+    def stop(self) -> None:
+        """End a started run at its next block and wait for it."""
+        self._halt.set()
+        if self._thread is not None:
+            self._thread.join()
+
+    def __enter__(self) -> UncoupledReference:
+        self.start()
+        return self
+
+    def __exit__(self, kind, exc, tb) -> bool:
+        if kind is not None:  # the coupled run failed or was interrupted: nothing to wait for
+            self.stop()
+        return False
+
+    def write(self, w) -> None:
+        """Wait for the run (or run it now) and write its motion into the result ``w``."""
+        if self._thread is None:
+            self._run()
+        else:
+            self._thread.join()
+            if self._error is not None:
+                raise self._error
+        for k in ("eta", "nu"):
+            w.add_static(f"vessel_uncoupled/{k}", self.kept[k][: self.done])
 
 
 # --------------------------------------------------------------------------- nonlinear tanks

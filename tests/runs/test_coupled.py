@@ -7,6 +7,7 @@ mechanical energy, the integrators' order, and the bad inputs of a coupled case.
 from __future__ import annotations
 
 import math
+import threading
 from pathlib import Path
 
 import h5py
@@ -568,3 +569,84 @@ def test_consistency_a_coupled_dp_file_holds_the_loops_histories_streamed(tmp_pa
     # a run that needs only the ship's motion (the uncoupled reference) makes none of them
     bare = simulate_coupled(case, base_dir=root, duration=10.0, dp_histories=False)
     assert not set(DP_DATASETS) & set(bare) and "setpoint" in bare
+
+
+def _reference_case(duration: float) -> Case:
+    tank = {"name": "t", "geometry": {"type": "rectangular", "length": 20.0, "width": 12.0,
+            "height": 8.0}, "fill": 0.3, "liquid": {"density": 820.0},
+            "position": [0.0, 0.0, 1.5], "mesh": {"size": 2.0}}  # fmt: skip
+    return validate(Case, {"name": "ref", "simulation": {"duration": duration, "dt": 0.05},
+                           "vessel": {"database": "supply80",
+                                      "initial": {"eta": [0, 0, 0, 0.05, 0, 0]}},
+                           "tanks": [tank], "outputs": {"plots": False}})  # fmt: skip
+
+
+def _reference_threads() -> list[threading.Thread]:
+    return [t for t in threading.enumerate()
+            if t.name == "slosh-uncoupled-reference" and t.is_alive()]  # fmt: skip
+
+
+def test_consistency_the_uncoupled_reference_beside_the_march_equals_it_after(
+    tmp_path, monkeypatch
+):
+    """Consistency: ``/vessel_uncoupled`` run in a thread beside the coupled march (a run with
+    the cores to itself) equals, bit for bit, the same run after the march (a sweep worker's,
+    ``kernels.step.PIPELINE`` False), and the ship of ``simulation.coupled: false`` (the loaded
+    ship, liquids frozen) to round-off; the coupled motion itself is the same, and no thread is
+    left behind."""
+    from slosh_cli.kernels import step as kernel_step
+    from slosh_cli.runs import coupled as rc
+
+    started = []
+    real_start = rc.UncoupledReference.start
+
+    def start(self):
+        real_start(self)
+        started.append(self._thread is not None)
+
+    monkeypatch.setattr(rc.UncoupledReference, "start", start)
+    case = _reference_case(60.0)
+    beside = run_coupled_case(case, tmp_path / "beside.h5")
+    monkeypatch.setattr(kernel_step, "PIPELINE", False)
+    after = run_coupled_case(case, tmp_path / "after.h5")
+    assert started == [True, False] and not _reference_threads()
+    frozen = simulate_coupled(_reference_case(60.0).model_copy(
+        update={"simulation": case.simulation.model_copy(update={"coupled": False})}))  # fmt: skip
+    with h5py.File(beside) as a, h5py.File(after) as b:
+        for k in ("vessel_uncoupled/eta", "vessel_uncoupled/nu", "vessel/eta"):
+            assert np.array_equal(a[k][:], b[k][:]), k
+        unc = a["vessel_uncoupled/eta"][:]
+        assert unc.shape == frozen["eta"].shape
+        scale = np.abs(frozen["eta"]).max(axis=0) + 1e-300
+        assert np.all(np.abs(unc - frozen["eta"]).max(axis=0) <= 1e-10 * scale)
+        assert np.abs(a["vessel/eta"][:, 3] - unc[:, 3]).max() > 1e-3  # the coupling shows
+
+
+@pytest.mark.parametrize("which", ["coupled", "reference"])
+def test_a_failed_march_stops_the_uncoupled_reference_or_fails_the_run(
+    tmp_path, monkeypatch, which
+):
+    """The coupled march fails while its 3-hour reference runs beside it: the run fails at once
+    with the march's error and the reference's thread is stopped and gone; the reference fails:
+    the run fails with its error (raised in the caller's thread), the file marked incomplete."""
+    from slosh_cli.errors import SloshRunError
+    from slosh_cli.runs import coupled as rc
+
+    real = rc.simulate_coupled
+
+    def failing(case, progress=None, **kw):
+        if kw["setup"].coupled == (which == "coupled"):
+            raise SloshRunError(f"{which} failed")
+        return real(case, progress, **kw)
+
+    monkeypatch.setattr(rc, "simulate_coupled", failing)
+    refs = []
+    real_start = rc.UncoupledReference.start
+    monkeypatch.setattr(rc.UncoupledReference, "start",
+                        lambda self: (refs.append(self), real_start(self)))  # fmt: skip
+    with pytest.raises(SloshRunError, match=f"{which} failed"):
+        run_coupled_case(_reference_case(10_800.0), tmp_path / "x.h5")
+    assert not _reference_threads()
+    if which == "coupled":  # stopped at one of its first blocks, not run to its end
+        assert refs[0].done < len(refs[0].kept["eta"]) // 2
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.incomplete.h5"]
