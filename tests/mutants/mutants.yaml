@@ -1009,3 +1009,10 @@
   replacement: "return -(1.0 / 3.0) * (R * R - x * x) ** 1.5"
   physics: "first moment ∫ y dA = −(2/3)(R² − x²)^{3/2} of a circular segment (the horizontal cylinder's centre of gravity)"
   tests: [tests/geometry/test_shapes.py]
+# ------------------------------------------------------------------ the uncoupled reference
+- name: uncoupled-reference-without-the-liquids
+  file: slosh_cli/runs/coupled.py
+  original: "self.setup = dataclasses.replace(setup, p=setup.p_frozen, runs=[], tanks=None,"
+  replacement: "self.setup = dataclasses.replace(setup, p=setup.p, runs=[], tanks=None,"
+  physics: "the uncoupled reference's ship carries its liquids frozen (their rigid mass, Fossen 2011 eq. 3.44; /vessel_uncoupled), not the ship the coupled march adds the tanks to"
+  tests: ["tests/runs/test_coupled.py::test_consistency_the_uncoupled_reference_beside_the_march_equals_it_after"]
