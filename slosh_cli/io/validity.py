@@ -104,6 +104,25 @@ def _abs_max(d, moments: Moments | None = None) -> float:
     return best
 
 
+def abs_max_row(d) -> int:
+    """The row of dataset ``d`` (time × …) that holds its largest |value| (the first such row;
+    rows of NaN only are passed over; 0 for no finite value), read in blocks of
+    :func:`_rows_per_block` rows: ``np.argmax(np.max(np.abs(d[()]), axis=1))`` without the
+    whole dataset in memory (a 3-hour storm's free-surface field at 0.5 s is 308 MB, twice that
+    with its |ζ|)."""
+    best, where = -np.inf, 0
+    rows = _rows_per_block(d)
+    for i0 in range(0, d.shape[0], rows):
+        x = np.abs(np.asarray(d[i0 : i0 + rows], dtype=float))
+        if not x.size:
+            continue
+        m = np.where(np.isnan(x), -np.inf, x).reshape(len(x), -1).max(axis=1)
+        j = int(np.argmax(m))
+        if m[j] > best:
+            best, where = float(m[j]), i0 + j
+    return where
+
+
 def _rms(d, moments: Moments | None = None) -> np.ndarray:
     key = d.name.strip("/")
     if moments is not None and key in moments.sumsq:

@@ -9,7 +9,7 @@ import h5py
 import matplotlib.pyplot as plt
 import numpy as np
 
-from slosh_cli.plots.output import save
+from slosh_cli.plots.output import HISTORY_LEGEND, save
 
 G = 9.81
 
@@ -40,12 +40,12 @@ def plot_coupled_result(result, out_dir=None) -> list[Path]:
         axes[0].plot(t, roll, lw=0.8, label="coupled" if coupled else "uncoupled")
         if unc is not None:
             axes[0].plot(t, unc, lw=0.8, ls="--", label="uncoupled (liquids frozen)")
-        axes[0].legend(fontsize=8)
+        axes[0].legend(fontsize=8, loc=HISTORY_LEGEND)
         axes[0].set(ylabel="roll φ [deg]", title=f"{stem}: ship-tank run")
         if tau is not None:
             axes[1].plot(t, tau[:, 3] / 1e6, lw=0.8, label="roll moment [MN m]")
             axes[1].plot(t, tau[:, 1] / 1e6, lw=0.8, label="sway force [MN]")
-            axes[1].legend(fontsize=8)
+            axes[1].legend(fontsize=8, loc=HISTORY_LEGEND)
         axes[1].set(ylabel="tank loads on the ship")
         if it is not None:
             axes[2].plot(t, it, lw=0.6)
@@ -67,7 +67,7 @@ def plot_coupled_result(result, out_dir=None) -> list[Path]:
                     ax.plot(t, wp[:, j] / 1e3, lw=0.8, label=f"wall ({x:g}, {y:g}, {z:g}) m")
             ax.set(xlabel="t [s]", ylabel="dynamic pressure [kPa]",
                    title=f"{stem}: tank {name!r}, pressure at the probes")  # fmt: skip
-            ax.legend(fontsize=8)
+            ax.legend(fontsize=8, loc=HISTORY_LEGEND)
             ax.grid(alpha=0.3)
             paths.append(_save(fig, out_dir / f"{stem}_{name}_pressure.png"))
     return paths

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from slosh_cli.plots.output import save
+from slosh_cli.plots.output import HISTORY_LEGEND, save
 
 
 def plot_dp(histories: dict, folder: str | Path, *, label: str = "", others=None) -> list[Path]:
@@ -38,7 +38,7 @@ def plot_dp(histories: dict, folder: str | Path, *, label: str = "", others=None
     a1.set_ylabel("north x [m]")
     a1.set_aspect("equal", "datalim")
     a1.set_title("position footprint (CO)")
-    a1.legend(fontsize=8)
+    a1.legend(fontsize=8, loc=HISTORY_LEGEND)
     a2.set_xlabel("time [s]")
     a2.set_ylabel("heading ψ [deg]")
     a2.set_title("heading")
@@ -55,7 +55,7 @@ def plot_dp(histories: dict, folder: str | Path, *, label: str = "", others=None
             axes[0].plot(t, use, lw=0.6, label=names[i] if i < len(names) else str(i))
         axes[0].axhline(1.0, color="k", ls="--", lw=0.8)
         axes[0].set_ylabel("|thrust| / limit [-]")
-        axes[0].legend(fontsize=8, ncol=4)
+        axes[0].legend(fontsize=8, ncol=4, loc=HISTORY_LEGEND)
         axes[0].set_title("thrust use")
         al = histories.get("axis_limits", np.ones(3))
         for j, n in enumerate(("X", "Y", "N")):
@@ -67,6 +67,6 @@ def plot_dp(histories: dict, folder: str | Path, *, label: str = "", others=None
         axes[1].axhline(-1.0, color="k", ls="--", lw=0.8)
         axes[1].set_ylabel("τ / axis capacity [-]")
         axes[1].set_xlabel("time [s]")
-        axes[1].legend(fontsize=8, ncol=3)
+        axes[1].legend(fontsize=8, ncol=3, loc=HISTORY_LEGEND)
         files.append(save(fig, folder / "dp_thrust.png"))
     return files

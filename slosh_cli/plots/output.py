@@ -26,6 +26,11 @@ from matplotlib.text import Text
 
 from slosh_cli.io import interrupts
 
+#: Where the legend of a time history goes: a fixed corner. matplotlib's default ("best") tries
+#: each of its positions against every vertex of every line (``Legend._find_best_position``):
+#: with a 3-hour storm's 540 001 rows a line, 12.9 s of the 19.6 s its plots took
+#: (docs/performance.md "The plots of a long run").
+HISTORY_LEGEND = "upper right"
 #: Fonts with CJK (and many other) glyphs, tried in this order.
 FALLBACK_FONTS = (
     "Noto Sans CJK JP",

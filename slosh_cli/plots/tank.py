@@ -10,7 +10,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.tri import Triangulation
 
-from slosh_cli.plots.output import save
+from slosh_cli.io.validity import abs_max_row
+from slosh_cli.plots.output import HISTORY_LEGEND, save
 
 
 def _snapshots(f: h5py.File) -> list[float]:
@@ -49,7 +50,7 @@ def plot_result(result: str | Path, out_dir: str | Path | None = None) -> list[P
                 for j, (x, y) in enumerate(g["probe_xy"][()]):
                     ax.plot(t, pe[:, j], lw=0.8, label=f"({x:g}, {y:g}) m")
                 ax.set(xlabel="t [s]", ylabel="ζ [m]", title=f"{title}: free-surface elevation")
-                ax.legend(fontsize=8)
+                ax.legend(fontsize=8, loc=HISTORY_LEGEND)
                 ax.grid(alpha=0.3)
                 written.append(_save(fig, out_dir / f"{tag}_probes.png"))
             # base shear and overturning moment
@@ -62,7 +63,7 @@ def plot_result(result: str | Path, out_dir: str | Path | None = None) -> list[P
                 for j, c in enumerate("xy"):
                     ax.plot(t, v[:, j], lw=0.8, label=f"{key.split('_')[0]} {c} (tank axes)")
                 ax.set(xlabel="t [s]", ylabel=ylab, title=f"{title}: {key.replace('_', ' ')}")
-                ax.legend(fontsize=8)
+                ax.legend(fontsize=8, loc=HISTORY_LEGEND)
                 ax.grid(alpha=0.3)
                 written.append(_save(fig, out_dir / f"{tag}_{fname}.png"))
             # free-surface snapshots
@@ -70,7 +71,7 @@ def plot_result(result: str | Path, out_dir: str | Path | None = None) -> list[P
             fsd = g["free_surface_elevation"]
             tf = g["field_time"][()] if "field_time" in g else t  # fields at their own interval
             if len(xy) >= 3 and len(tf):
-                times = snaps or [float(tf[int(np.argmax(np.max(np.abs(fsd[()]), axis=1)))])]
+                times = snaps or [float(tf[abs_max_row(fsd)])]
                 idx = [int(np.argmin(np.abs(tf - s))) for s in times]
                 fig, axes = plt.subplots(len(idx), 1, figsize=(8, 3.0 * len(idx)), squeeze=False)
                 line = [j for j in (0, 1) if np.ptp(xy[:, 1 - j]) == 0.0]
@@ -97,13 +98,13 @@ def plot_result(result: str | Path, out_dir: str | Path | None = None) -> list[P
             wp = g.get("wall_pressure")  # none in a coupled nonlinear run (docs/nonlinear.md §9)
             if wp is not None and wp.shape[1] and len(tf):
                 hyd = g["wall_pressure_hydrostatic"][()]
-                dyn = wp[()]
-                i = int(np.argmax(np.max(np.abs(dyn), axis=1)))
+                i = abs_max_row(wp)  # not the whole field in memory
+                dyn = wp[i]
                 wxyz = g["wall_xyz"][()]
                 fig, axes = plt.subplots(1, 2, figsize=(10, 4))
                 for ax, data, lab in (
-                    (axes[0], dyn[i], "dynamic"),
-                    (axes[1], dyn[i] + hyd, "total (with hydrostatic)"),
+                    (axes[0], dyn, "dynamic"),
+                    (axes[1], dyn + hyd, "total (with hydrostatic)"),
                 ):
                     sc = ax.scatter(
                         wxyz[:, 1] if np.ptp(wxyz[:, 1]) > 0 else wxyz[:, 0],

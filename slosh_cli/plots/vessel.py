@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 from slosh_cli.environment.spectra import jonswap, pierson_moskowitz
 from slosh_cli.io.reading import read_ship_result
 from slosh_cli.plots.dp import plot_dp
-from slosh_cli.plots.output import save
+from slosh_cli.plots.output import HISTORY_LEGEND, save
 
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 SYMBOLS = ("x", "y", "z", "φ", "θ", "ψ")
@@ -56,7 +56,7 @@ def plot_motions(t, eta, path, *, eta_lf=None, title: str = "") -> Path:
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
     if eta_lf is not None:
-        axes[0, 0].legend(fontsize=8)
+        axes[0, 0].legend(fontsize=8, loc=HISTORY_LEGEND)
     fig.suptitle(title or "vessel motions (CO, NED)")
     return _save(fig, Path(path))
 
@@ -129,10 +129,10 @@ def plot_motion_spectra(t, eta, path, *, waves: dict | None = None, wave_elevati
         if drawn:
             tw.set_ylabel("S(ω) [m² s/rad]", color="C3")
             lines = ax.get_lines() + tw.get_lines()
-            ax.legend(lines, [ln.get_label() for ln in lines], fontsize=8, loc="upper right")
+            ax.legend(lines, [ln.get_label() for ln in lines], fontsize=8, loc=HISTORY_LEGEND)
         else:
             tw.set_yticks([])
-            ax.legend(fontsize=8, loc="upper right")
+            ax.legend(fontsize=8, loc=HISTORY_LEGEND)
             ax.set_title("calm water" if j == 2 else "", fontsize=9)
     axes[-1].set_xlabel("ω [rad/s]")
     axes[-1].set_xlim(0.0, w_max)
@@ -148,6 +148,10 @@ def _case_waves(attrs: dict) -> dict | None:
     return env.get("waves")
 
 
+#: the vessel and environment histories the plots draw (the others are not read)
+PLOTTED = ("vessel/eta", "vessel/eta_lf", "environment/wave_elevation")
+
+
 def plot_vessel_result(result, out_dir=None) -> list[Path]:
     """Draw the plots of a ship-only or DP result file (module docstring) into ``out_dir``
     (default: the file's folder). Returns the PNG paths."""
@@ -156,7 +160,7 @@ def plot_vessel_result(result, out_dir=None) -> list[Path]:
     out_dir = Path(out_dir) if out_dir is not None else result.parent
     out_dir.mkdir(parents=True, exist_ok=True)
     stem = _stem(result)
-    r = read_ship_result(result)
+    r = read_ship_result(result, only=PLOTTED)
     t, v = r["time"], r["vessel"]
     status = r["attrs"].get("status", "?")
     note = "" if status == "complete" else f" ({status})"

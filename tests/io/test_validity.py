@@ -198,3 +198,30 @@ def test_the_readme_baseline_warns_with_its_zeta_over_depth(tmp_path):
     assert z == pytest.approx(2.335, abs=5e-4)
     assert len(msgs) == 1 and f"max|ζ|/h = {z / 4.0:.3g}" in msgs[0]
     assert "threshold 0.1" in msgs[0] and "Faltinsen & Timokha 2009" in msgs[0]
+
+
+def test_the_row_of_the_largest_value_read_in_blocks_is_that_of_the_whole(tmp_path, monkeypatch):
+    """``abs_max_row`` (the plots' snapshot and wall-pressure times) reads a field a block of
+    rows at a time and finds the row ``np.argmax(np.max(np.abs(x), axis=1))`` finds in the whole
+    array: across block boundaries, the first of tied rows, a negative extreme; rows of NaN
+    only are passed over."""
+    monkeypatch.setattr(validity, "BLOCK_VALUES", 7 * 5)  # 7 rows of 5 values a block
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=(50, 5))
+    with h5py.File(tmp_path / "f.h5", "w") as f:
+        for k, where in enumerate((0, 6, 7, 33, 49)):
+            y = x.copy()
+            y[where, 2] = -9.0  # the largest |value|, negative
+            if where + 8 < len(y):
+                y[where + 8, 4] = 9.0  # a tie in a later row (and block): the first row counts
+            d = f.create_dataset(f"d{k}", data=y)
+            assert validity.abs_max_row(d) == int(np.argmax(np.max(np.abs(y), axis=1))) == where
+        y = x.copy()
+        y[10:14] = np.nan
+        y[20, 1] = np.nan  # a NaN beside finite values: those count
+        y[21, 0] = 8.0
+        assert validity.abs_max_row(f.create_dataset("nan", data=y)) == 21
+        assert validity.abs_max_row(f.create_dataset("none", data=np.full((9, 3), np.nan))) == 0
+        field = rng.normal(size=(30, 4, 3))  # rows of 2-D values
+        field[17, 3, 2] = 20.0
+        assert validity.abs_max_row(f.create_dataset("field", data=field)) == 17
