@@ -9,7 +9,7 @@ import h5py
 import matplotlib.pyplot as plt
 import numpy as np
 
-from slosh_cli.plots.output import HISTORY_LEGEND, save
+from slosh_cli.plots.output import HISTORY_LEGEND, envelope, save
 
 G = 9.81
 
@@ -37,18 +37,18 @@ def plot_coupled_result(result, out_dir=None) -> list[Path]:
         it = f["coupling/iterations"][()] if "coupling/iterations" in f else None
         coupled = bool(f["coupling"].attrs.get("coupled", True))
         fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
-        axes[0].plot(t, roll, lw=0.8, label="coupled" if coupled else "uncoupled")
+        axes[0].plot(*envelope(t, roll), lw=0.8, label="coupled" if coupled else "uncoupled")
         if unc is not None:
-            axes[0].plot(t, unc, lw=0.8, ls="--", label="uncoupled (liquids frozen)")
+            axes[0].plot(*envelope(t, unc), lw=0.8, ls="--", label="uncoupled (liquids frozen)")
         axes[0].legend(fontsize=8, loc=HISTORY_LEGEND)
         axes[0].set(ylabel="roll φ [deg]", title=f"{stem}: ship-tank run")
         if tau is not None:
-            axes[1].plot(t, tau[:, 3] / 1e6, lw=0.8, label="roll moment [MN m]")
-            axes[1].plot(t, tau[:, 1] / 1e6, lw=0.8, label="sway force [MN]")
+            axes[1].plot(*envelope(t, tau[:, 3] / 1e6), lw=0.8, label="roll moment [MN m]")
+            axes[1].plot(*envelope(t, tau[:, 1] / 1e6), lw=0.8, label="sway force [MN]")
             axes[1].legend(fontsize=8, loc=HISTORY_LEGEND)
         axes[1].set(ylabel="tank loads on the ship")
         if it is not None:
-            axes[2].plot(t, it, lw=0.6)
+            axes[2].plot(*envelope(t, it), lw=0.6)
         axes[2].set(xlabel="t [s]", ylabel="iterations / step")
         for ax in axes:
             ax.grid(alpha=0.3)
@@ -61,10 +61,12 @@ def plot_coupled_result(result, out_dir=None) -> list[Path]:
             rho = float(g.attrs.get("density_kg_m3", 1000.0))
             fig, ax = plt.subplots(figsize=(9, 3.5))
             for j, (x, y) in enumerate(g["probe_xy"][()]):
-                ax.plot(t, rho * G * pe[:, j] / 1e3, lw=0.8, label=f"free surface ({x:g}, {y:g}) m")
+                ax.plot(*envelope(t, rho * G * pe[:, j] / 1e3), lw=0.8,
+                        label=f"free surface ({x:g}, {y:g}) m")  # fmt: skip
             if wp is not None:
                 for j, (x, y, z) in enumerate(g["wall_probe_xyz"][()]):
-                    ax.plot(t, wp[:, j] / 1e3, lw=0.8, label=f"wall ({x:g}, {y:g}, {z:g}) m")
+                    ax.plot(*envelope(t, wp[:, j] / 1e3), lw=0.8,
+                            label=f"wall ({x:g}, {y:g}, {z:g}) m")  # fmt: skip
             ax.set(xlabel="t [s]", ylabel="dynamic pressure [kPa]",
                    title=f"{stem}: tank {name!r}, pressure at the probes")  # fmt: skip
             ax.legend(fontsize=8, loc=HISTORY_LEGEND)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from slosh_cli.plots.output import HISTORY_LEGEND, save
+from slosh_cli.plots.output import HISTORY_LEGEND, envelope, save
 
 
 def plot_dp(histories: dict, folder: str | Path, *, label: str = "", others=None) -> list[Path]:
@@ -30,7 +30,7 @@ def plot_dp(histories: dict, folder: str | Path, *, label: str = "", others=None
     for name, H in runs.items():
         e = H["eta"]
         a1.plot(e[:, 1], e[:, 0], lw=0.7, label=name)
-        a2.plot(H["time"], np.degrees(e[:, 5]), lw=0.7, label=name)
+        a2.plot(*envelope(H["time"], np.degrees(e[:, 5])), lw=0.7, label=name)
     sp = histories.get("setpoint")
     if sp is not None:
         a1.plot(sp[1], sp[0], "k+", ms=12, label="set-point")
@@ -52,17 +52,16 @@ def plot_dp(histories: dict, folder: str | Path, *, label: str = "", others=None
         th = histories["thrust"]
         for i in range(th.shape[1]):
             use = np.abs(th[:, i]) / lim[i] if lim is not None else th[:, i]
-            axes[0].plot(t, use, lw=0.6, label=names[i] if i < len(names) else str(i))
+            axes[0].plot(*envelope(t, use), lw=0.6, label=names[i] if i < len(names) else str(i))
         axes[0].axhline(1.0, color="k", ls="--", lw=0.8)
         axes[0].set_ylabel("|thrust| / limit [-]")
         axes[0].legend(fontsize=8, ncol=4, loc=HISTORY_LEGEND)
         axes[0].set_title("thrust use")
         al = histories.get("axis_limits", np.ones(3))
         for j, n in enumerate(("X", "Y", "N")):
-            axes[1].plot(t, histories["tau_command"][:, j] / al[j], lw=0.5, label=f"{n} commanded")
-            axes[1].plot(
-                t, histories["tau_delivered"][:, j] / al[j], lw=0.5, label=f"{n} delivered"
-            )
+            for key, what in (("tau_command", "commanded"), ("tau_delivered", "delivered")):
+                axes[1].plot(*envelope(t, histories[key][:, j] / al[j]), lw=0.5,
+                             label=f"{n} {what}")  # fmt: skip
         axes[1].axhline(1.0, color="k", ls="--", lw=0.8)
         axes[1].axhline(-1.0, color="k", ls="--", lw=0.8)
         axes[1].set_ylabel("τ / axis capacity [-]")

@@ -21,6 +21,7 @@ import os
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+import numpy as np
 from matplotlib import font_manager
 from matplotlib.text import Text
 
@@ -31,6 +32,8 @@ from slosh_cli.io import interrupts
 #: with a 3-hour storm's 540 001 rows a line, 12.9 s of the 19.6 s its plots took
 #: (docs/performance.md "The plots of a long run").
 HISTORY_LEGEND = "upper right"
+#: The points a drawn time history keeps at most (:func:`envelope`).
+HISTORY_POINTS = 4000
 #: Fonts with CJK (and many other) glyphs, tried in this order.
 FALLBACK_FONTS = (
     "Noto Sans CJK JP",
@@ -46,6 +49,30 @@ FALLBACK_FONTS = (
 MISSING = "?"
 
 _DRAWN: list[Path] = []
+
+
+def envelope(t, y, points: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The history (``t``, ``y``), both (n,), to draw: itself when n ≤ ``points`` (default
+    :data:`HISTORY_POINTS`), else the
+    smallest and the largest value of each of ``points`` / 2 bins of consecutive samples, in
+    their order (the min–max envelope: what a figure a few thousand pixels wide can show of a
+    3-hour storm's 540 001 rows, with every extreme kept). NaN counts as neither (a bin of NaN
+    only is drawn as a gap)."""
+    t, y = np.asarray(t), np.asarray(y)
+    points = HISTORY_POINTS if points is None else points
+    n, bins = len(y), max(1, points // 2)
+    if n <= points:
+        return t, y
+    per = -(-n // bins)
+    pad = per * bins - n
+    yy = np.concatenate([y.astype(float), np.full(pad, np.nan)]).reshape(bins, per)
+    nan = np.isnan(yy)
+    lo = np.argmin(np.where(nan, np.inf, yy), axis=1)
+    hi = np.argmax(np.where(nan, -np.inf, yy), axis=1)
+    first = np.arange(bins) * per
+    idx = np.stack([first + np.minimum(lo, hi), first + np.maximum(lo, hi)], axis=1).ravel()
+    idx = idx[idx < n]
+    return t[idx], y[idx]
 
 
 def reset() -> None:

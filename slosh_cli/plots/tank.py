@@ -11,7 +11,7 @@ import numpy as np
 from matplotlib.tri import Triangulation
 
 from slosh_cli.io.validity import abs_max_row
-from slosh_cli.plots.output import HISTORY_LEGEND, save
+from slosh_cli.plots.output import HISTORY_LEGEND, envelope, save
 
 
 def _snapshots(f: h5py.File) -> list[float]:
@@ -48,7 +48,7 @@ def plot_result(result: str | Path, out_dir: str | Path | None = None) -> list[P
             if pe.size:
                 fig, ax = plt.subplots(figsize=(8, 3.5))
                 for j, (x, y) in enumerate(g["probe_xy"][()]):
-                    ax.plot(t, pe[:, j], lw=0.8, label=f"({x:g}, {y:g}) m")
+                    ax.plot(*envelope(t, pe[:, j]), lw=0.8, label=f"({x:g}, {y:g}) m")
                 ax.set(xlabel="t [s]", ylabel="ζ [m]", title=f"{title}: free-surface elevation")
                 ax.legend(fontsize=8, loc=HISTORY_LEGEND)
                 ax.grid(alpha=0.3)
@@ -61,7 +61,8 @@ def plot_result(result: str | Path, out_dir: str | Path | None = None) -> list[P
                 v = g[key][()] / 1e3
                 fig, ax = plt.subplots(figsize=(8, 3.5))
                 for j, c in enumerate("xy"):
-                    ax.plot(t, v[:, j], lw=0.8, label=f"{key.split('_')[0]} {c} (tank axes)")
+                    ax.plot(*envelope(t, v[:, j]), lw=0.8,
+                            label=f"{key.split('_')[0]} {c} (tank axes)")  # fmt: skip
                 ax.set(xlabel="t [s]", ylabel=ylab, title=f"{title}: {key.replace('_', ' ')}")
                 ax.legend(fontsize=8, loc=HISTORY_LEGEND)
                 ax.grid(alpha=0.3)

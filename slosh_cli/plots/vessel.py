@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 from slosh_cli.environment.spectra import jonswap, pierson_moskowitz
 from slosh_cli.io.reading import read_ship_result
 from slosh_cli.plots.dp import plot_dp
-from slosh_cli.plots.output import HISTORY_LEGEND, save
+from slosh_cli.plots.output import HISTORY_LEGEND, envelope, save
 
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 SYMBOLS = ("x", "y", "z", "φ", "θ", "ψ")
@@ -48,9 +48,9 @@ def plot_motions(t, eta, path, *, eta_lf=None, title: str = "") -> Path:
     for j in range(6):
         ax = axes[j % 3, j // 3]
         scale, unit = (1.0, "m") if j < 3 else (180.0 / math.pi, "deg")
-        ax.plot(t, scale * eta[:, j], lw=0.7, label="total")
+        ax.plot(*envelope(t, scale * eta[:, j]), lw=0.7, label="total")
         if eta_lf is not None:
-            ax.plot(t, scale * eta_lf[:, j], "--", lw=0.7, label="LF")
+            ax.plot(*envelope(t, scale * eta_lf[:, j]), "--", lw=0.7, label="LF")
         ax.set_ylabel(f"{DOFS[j]} {SYMBOLS[j]} [{unit}]")
         ax.grid(alpha=0.3)
     for ax in axes[-1]:

@@ -9,6 +9,7 @@ import signal
 import warnings
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pytest
 
 from slosh_cli.io import interrupts
@@ -68,3 +69,38 @@ def test_glyphs_the_font_lacks_are_drawn_quietly(tmp_path, no_signal):
         output.save(_figure("試験: 貨物"), tmp_path / "cjk.png")
     assert (tmp_path / "cjk.png").is_file()
     assert not [w for w in caught if "Glyph" in str(w.message)], [str(w.message) for w in caught]
+
+
+@pytest.mark.parametrize("n", [10, 4000, 4001, 7919, 540_001])
+def test_the_envelope_of_a_long_history_keeps_every_bins_extremes_in_order(n):
+    """``envelope`` (the drawn time histories): a history of at most ``HISTORY_POINTS`` rows is
+    drawn whole; a longer one as the smallest and largest value of each bin of consecutive
+    samples (checked against the bins computed here one by one), in time order, so that its
+    largest and smallest values, and every bin's, are on the drawn line."""
+    rng = np.random.default_rng(n)
+    t = np.arange(n) * 0.02
+    y = np.cumsum(rng.normal(size=n))
+    y[n // 3] = 1e3  # a spike the line must reach
+    te, ye = output.envelope(t, y)
+    if n <= output.HISTORY_POINTS:
+        assert te is t and ye is y
+        return
+    assert len(te) <= output.HISTORY_POINTS and np.all(np.diff(te) > 0)
+    assert ye.max() == y.max() == 1e3 and ye.min() == y.min()
+    bins = output.HISTORY_POINTS // 2
+    per = -(-n // bins)
+    for b in range(0, -(-n // per)):
+        seg = y[b * per : (b + 1) * per]
+        sel = (te >= t[b * per]) & (te <= t[min((b + 1) * per, n) - 1])
+        assert set(ye[sel]) == {seg.min(), seg.max()}
+    assert np.all(np.isin(ye, y)) and np.all(np.isin(te, t))
+
+
+def test_the_envelope_draws_a_gap_for_a_bin_of_nan_only():
+    n = 10_000
+    t = np.arange(n, dtype=float)
+    y = np.sin(t / 50.0)
+    y[2000:2600] = np.nan  # a diverged stretch: NaN in, NaN out (a gap); NaN beside values: ignored
+    te, ye = output.envelope(t, y)
+    assert np.isnan(ye).any() and np.nanmax(ye) == np.nanmax(y) and np.nanmin(ye) == np.nanmin(y)
+    assert not np.isnan(ye[(te < 1990) | (te > 2610)]).any()

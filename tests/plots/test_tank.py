@@ -41,8 +41,10 @@ def test_history_legends_sit_in_a_corner_and_the_fields_are_drawn_at_their_large
         real = mod.save
 
         def spy(fig, path, *a, _real=real, **k):
-            drawn.append((path.name, [ax.get_legend() for ax in fig.axes],
-                          [ax.get_title() for ax in fig.axes]))  # fmt: skip
+            axes = fig.axes
+            drawn.append((path.name, [ax.get_legend() for ax in axes],
+                          [ax.get_title() for ax in axes],
+                          [[ln.get_ydata() for ln in ax.get_lines()] for ax in axes]))  # fmt: skip
             return _real(fig, path, *a, **k)
 
         monkeypatch.setattr(mod, "save", spy)
@@ -50,10 +52,12 @@ def test_history_legends_sit_in_a_corner_and_the_fields_are_drawn_at_their_large
         g = f["tanks/t"]
         validity_block = 3 * max(g["free_surface_elevation"].shape[1], g["wall_pressure"].shape[1])
     monkeypatch.setattr(validity, "BLOCK_VALUES", validity_block)
+    monkeypatch.setattr(plots.output, "HISTORY_POINTS", 100)  # the 1 201 rows drawn as 100
     plots.plot_any(coupled, tmp_path)
-    legends = [lg for _, lgs, _ in drawn for lg in lgs if lg is not None]
+    legends = [lg for _, lgs, _, _ in drawn for lg in lgs if lg is not None]
     assert len(legends) >= 5 and all(lg._loc != 0 for lg in legends)  # 0: "best"
-    titles = {name: ts for name, _, ts in drawn}
+    titles = {name: ts for name, _, ts, _ in drawn}
+    lines = {name: ys for name, _, _, ys in drawn}
     with h5py.File(coupled) as f:
         g = f["tanks/t"]
         tf = g["field_time"][()]
@@ -63,3 +67,12 @@ def test_history_legends_sit_in_a_corner_and_the_fields_are_drawn_at_their_large
     wall = next(t for n, ts in titles.items() if n.endswith("_wall_pressure.png") for t in ts if t)
     assert float(re.search(r"t = ([\d.]+) s", snap).group(1)) == pytest.approx(fs, abs=0.006)
     assert float(re.search(r"t = ([\d.]+) s", wall).group(1)) == pytest.approx(wp, abs=0.006)
+    # the drawn histories: 100 points of the envelope, reaching every extreme of the data
+    roll = next(ys for n, ys in lines.items() if n.endswith("_coupling.png"))[0][0]
+    probes = next(ys for n, ys in lines.items() if n.endswith("_probes.png"))[0]
+    with h5py.File(coupled) as f:
+        phi = np.degrees(f["vessel/eta"][:, 3])
+        pe = f["tanks/t/probe_elevation"][()]
+    assert len(roll) <= 100 and (roll.max(), roll.min()) == (phi.max(), phi.min())
+    for j, y in enumerate(probes):
+        assert len(y) <= 100 and (y.max(), y.min()) == (pe[:, j].max(), pe[:, j].min())
