@@ -66,8 +66,9 @@ def end_process(code: int) -> NoReturn:
     """End this process with exit status ``code`` as the interpreter would, but without its
     tear-down: run the ``atexit`` handlers, flush the standard streams, then ``os._exit``.
     The tear-down (every module's namespace cleared, the cycle collector run over the
-    library) frees memory the system takes back anyway; it took 0.04–0.08 s of the ``slosh``
-    process's end, after its last output (docs/performance.md "The end of a process"). With a
+    library) frees memory the system takes back anyway: the ``slosh`` process of a sweep took
+    0.03–0.07 s from its summary to its end with it, 0.01–0.03 s without (docs/performance.md
+    "The end of a process"). With a
     thread other than the main one still running (which the interpreter would wait for),
     ``SystemExit(code)`` instead: the ordinary end."""
     if any(t.is_alive() and not t.daemon for t in threading.enumerate()

@@ -300,7 +300,7 @@ def run() -> None:
     Any other command ends without the interpreter's tear-down of its modules
     (:func:`slosh_cli.workers.end_process`: the exit handlers run, the standard streams are
     flushed, then ``os._exit``), which freed memory the system takes back anyway and took
-    0.03–0.05 s after the last output (docs/performance.md "The end of a process"). Where a
+    0.02–0.05 s more after the last output (docs/performance.md "The end of a process"). Where a
     thread still runs, the ordinary end, with the collector's heap frozen (``gc.freeze``):
     the tear-down then does not run the cycle collector over every object the library and
     numba's loaded kernels hold (0.4–0.7 s)."""
