@@ -62,6 +62,7 @@ of ``cases/``, at most 11 % shorter than the FE period (horizontal cylinder −1
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -899,12 +900,19 @@ def check_tanks_in_ship(case, db=None) -> list[str]:
 
 def hull_of(db):
     """The parametric hull (:class:`slosh_cli.vessel.hydro.schema.Hull`) a database was computed
-    from (its ``hull_yaml``), or None (a database without it)."""
+    from (its ``hull_yaml``), or None (a database without it). Read once per text
+    (:func:`_hull_of_text`): every check of a case asks for it, ≈ 9 ms of YAML each time."""
     text = getattr(db, "hull_yaml", "") or ""
     if not text.strip():
         return None
+    return _hull_of_text(text, db.name)
+
+
+@functools.lru_cache(maxsize=8)
+def _hull_of_text(text: str, name: str):
+    """The hull of :func:`hull_of` (shared by its callers: they only read it)."""
     try:
-        return validate(Hull, yaml.safe_load(text), f"hull of the vessel database {db.name!r}")
+        return validate(Hull, yaml.safe_load(text), f"hull of the vessel database {name!r}")
     except Exception:  # noqa: BLE001 - a hull this version cannot read: the plan check only
         return None
 

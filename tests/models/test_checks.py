@@ -607,3 +607,22 @@ def test_memory_radiation_without_drift_damping_warns(tmp_path, radiation, extra
         return
     assert len(got) == 1
     assert f"vessel.linear_damping in {', '.join(warned)}:" in got[0]
+
+
+def test_the_hull_of_a_database_is_read_once(monkeypatch):
+    """Every check of a case asks for the hull of its database (``hull_of``): its YAML is parsed
+    once per text, and each caller gets the same hull; another text is read on its own."""
+    import dataclasses
+
+    from slosh_cli.models import checks
+    from slosh_cli.vessel.hydro.database import load_database
+
+    checks._hull_of_text.cache_clear()
+    parsed = []
+    real = checks.yaml.safe_load
+    monkeypatch.setattr(checks.yaml, "safe_load", lambda text: parsed.append(1) or real(text))
+    db = load_database("supply80")
+    first = checks.hull_of(db)
+    assert first is not None and checks.hull_of(db) is first and len(parsed) == 1
+    other = dataclasses.replace(db, hull_yaml=db.hull_yaml.replace("beam:", "beam:  "))
+    assert checks.hull_of(other) is not first and len(parsed) == 2
