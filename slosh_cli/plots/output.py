@@ -53,11 +53,10 @@ _DRAWN: list[Path] = []
 
 def envelope(t, y, points: int | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The history (``t``, ``y``), both (n,), to draw: itself when n ≤ ``points`` (default
-    :data:`HISTORY_POINTS`), else the
-    smallest and the largest value of each of ``points`` / 2 bins of consecutive samples, in
-    their order (the min–max envelope: what a figure a few thousand pixels wide can show of a
-    3-hour storm's 540 001 rows, with every extreme kept). NaN counts as neither (a bin of NaN
-    only is drawn as a gap)."""
+    :data:`HISTORY_POINTS`), else the smallest and the largest value of each of ``points`` / 2
+    bins of consecutive samples, in their order (the min–max envelope: what a figure a few
+    thousand pixels wide can show of a 3-hour storm's 540 001 rows, with every extreme kept).
+    NaN counts as neither (a bin of NaN only is drawn as a gap)."""
     t, y = np.asarray(t), np.asarray(y)
     points = HISTORY_POINTS if points is None else points
     n, bins = len(y), max(1, points // 2)
