@@ -1,9 +1,12 @@
 """How the local worker processes of a sweep start (docs/sweep.md, "Execution"): forked from a
 server process (``forkserver``) that has imported :data:`PRELOAD` (every run module and the
-kernels numba's cache holds), with one thread for each numerical library. A leaf of the floors
-(the standard library only): the ``slosh`` executable starts the server from here before it
-imports the library itself (:func:`slosh_cli.__main__.main`), and
+linear runs' kernel from numba's cache), with one thread for each numerical library. A leaf of
+the floors (the standard library only): the ``slosh`` executable starts the server from here
+before it imports the library itself (:func:`slosh_cli.__main__.main`), and
 :mod:`slosh_cli.sweep.execution` forks its workers from it.
+
+And how the ``slosh`` process and the server end: without the interpreter's tear-down of their
+modules (:func:`end_process`, :func:`end_on_exit`; docs/performance.md "The end of a process").
 """
 
 from __future__ import annotations
@@ -16,8 +19,8 @@ import sys
 import threading
 from typing import NoReturn
 
-#: The module the server imports before it forks a worker: every run module, and the compiled
-#: kernels numba's disk cache holds.
+#: The module the server imports before it forks a worker: every run module, and the linear
+#: runs' compiled kernel if numba's disk cache holds it.
 PRELOAD = "slosh_cli.sweep.preload"
 #: Thread-pool sizes of the numerical libraries, read when they load: a local worker gets one
 #: thread each unless the user set them (N workers on N cores; more would oversubscribe them).
