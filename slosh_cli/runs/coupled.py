@@ -66,6 +66,8 @@ def simulate_coupled(
     observer: bool | None = None,
     compiled: bool | None = None,
     dp_histories: bool = True,
+    environment: dict | None = None,
+    motion_only: bool = False,
 ) -> dict:
     """March a case with a vessel — coupled to its tanks, uncoupled, or a ship alone (with or
     without DP; ``observer`` overrides ``thrusters.dp.observer.enabled``).
@@ -82,7 +84,12 @@ def simulate_coupled(
     (``tank_states``, per run and component; :func:`slosh_cli.models.energy.coupled_energy`;
     the numpy loop). ``compiled``: the kernel's loop (:meth:`slosh_cli.kernels.step.Kernel.
     march`; default: compiled when it applies). ``dp_histories`` False: no DP history, in the
-    sink's rows or in the result (a run that only needs the ship's motion)."""
+    sink's rows or in the result (a run that only needs the ship's motion). ``environment``:
+    the case's :func:`~slosh_cli.models.vessel.environment_loads` on this run's step grid,
+    computed once for several runs of one sea (the uncoupled reference beside the coupled run:
+    they depend on the hull's database alone, not on the masses); default computed here.
+    ``motion_only``: the sink's vessel rows are η and ν alone, none of the histories derived
+    from them (the uncoupled reference keeps only those; a linear run)."""
     if isinstance(setup, NonlinearSetup) or (setup is None and _nonlinear(case)):
         setup = setup or build_coupled_nonlinear(case, base_dir)
         if not setup.coupled:  # simulation.coupled: false — the frozen ship drives the tanks
@@ -92,13 +99,14 @@ def simulate_coupled(
         return simulate_coupled_nonlinear(case, progress, base_dir=base_dir, setup=setup,
                                           sink=sink, duration=duration, block=block,
                                           compiled=compiled, keep_states=keep_states,
-                                          dp_histories=dp_histories)  # fmt: skip
+                                          dp_histories=dp_histories,
+                                          environment=environment)  # fmt: skip
     setup = setup or build_coupled(case, base_dir)
     sim = case.simulation
     T = sim.duration if duration is None else float(duration)
     n_steps = n_steps_of(T, sim.dt)
     p = setup.p
-    L = environment_loads(case, p, n_steps, base_dir)
+    L = _environment(case, p, n_steps, base_dir, environment)
     t1, t2, env = L["tau_wave1"], L["tau_wave2"], L["env"]
     table = L["wave_table"]
     has_waves = L["waves"] is not None and p.db is not None
@@ -116,8 +124,10 @@ def simulate_coupled(
     def vessel_rows(i0, i1) -> dict:
         live = kernel.rows(i0, i1)  # the kernel's block of rows (streamed: kept nowhere else)
         X = live["x"]
-        XW = live["x_wf"] if live["x_wf"] is not None else np.zeros_like(X)
         eta, nu = X[:, :6], X[:, 6:12]
+        if motion_only:
+            return {"eta": eta, "nu": nu}
+        XW = live["x_wf"] if live["x_wf"] is not None else np.zeros_like(X)
         t = live["t"]
         rows = {
             "eta": eta,
@@ -210,6 +220,17 @@ def simulate_coupled(
             for kr in kept
         ]  # fmt: skip
     return out
+
+
+def _environment(case, p, n_steps: int, base_dir, given: dict | None) -> dict:
+    """:func:`environment_loads` of a run of ``n_steps`` steps: ``given`` (computed once for
+    several runs, checked to be on this grid) or computed now."""
+    if given is None:
+        return environment_loads(case, p, n_steps, base_dir)
+    if np.shape(given["t"]) != (n_steps + 1,):
+        raise ValueError(f"the environment loads given are on {np.shape(given['t'])[0]} time "
+                         f"points; this run has {n_steps + 1}")  # fmt: skip
+    return given
 
 
 def _dp_outputs(out: dict, ctl, dp, histories: bool = True) -> None:
@@ -316,12 +337,17 @@ def run_coupled_case(case, out_path, progress=None, *, base_dir=None) -> Path:
                 raise
             w.append(t, rows)
 
-        reference = None
+        reference, env_loads = None, None
         if case.outputs.uncoupled_reference and setup.coupled:
-            reference = UncoupledReference(case, setup.frozen() if nonlin else setup, base_dir)
+            # the sea's loads once for both runs (the same hull database: only it enters them)
+            sim = case.simulation
+            env_loads = environment_loads(case, setup.p, n_steps_of(sim.duration, sim.dt), base_dir)
+            reference = UncoupledReference(case, setup.frozen() if nonlin else setup, base_dir,
+                                           environment=env_loads)  # fmt: skip
         # beside the coupled march when the cores allow; stopped if anything below fails
         with reference if reference is not None else contextlib.nullcontext():
-            H = simulate_coupled(case, cb, base_dir=base_dir, setup=setup, sink=sink)
+            H = simulate_coupled(case, cb, base_dir=base_dir, setup=setup, sink=sink,
+                                 environment=env_loads)  # fmt: skip
             lf = "vessel/eta_lf" if "vessel/eta_lf" in w.file else "vessel/eta"
             # the LF heading alone (one column, not the 6 of the whole history: docs/performance.md)
             for msg in heading_warnings(case, w.file["time"][:], w.file[lf][:, 5]):
@@ -413,7 +439,9 @@ class _Stopped(Exception):
 class UncoupledReference:
     """``/vessel_uncoupled/eta`` (and ``nu``): the same ship in the same sea carrying its liquids
     frozen and nothing from the tanks (the paper's uncoupled comparison), on the same time rows
-    and with the same integrator, at the cost of a ship-only run (≈ half the coupled march's).
+    and with the same integrator, at the cost of its march: ``environment``, the sea's loads the
+    coupled run computed (the same hull database, the same sea), and rows of η and ν alone
+    (``motion_only``): 0.081 → 0.052 s in a sweep-bench case of 0.26 s (docs/performance.md).
 
     :meth:`start` runs it in a thread beside the coupled march when a run has the cores to
     itself (:data:`slosh_cli.kernels.step.PIPELINE`; its compiled loop releases the GIL), and
@@ -422,8 +450,9 @@ class UncoupledReference:
     the cores) :meth:`write` runs it then, after the march. The same numbers either way: its
     own state, the set-up only read (tests/runs/test_coupled.py)."""
 
-    def __init__(self, case, setup, base_dir):
+    def __init__(self, case, setup, base_dir, environment: dict | None = None):
         self.case = case
+        self.environment = environment  # the coupled run's environment loads, shared
         self.setup = dataclasses.replace(setup, p=setup.p_frozen, runs=[], tanks=None,
                                          coupled=False)  # fmt: skip
         self.base_dir = base_dir
@@ -445,7 +474,8 @@ class UncoupledReference:
 
     def _run(self) -> None:
         simulate_coupled(self.case, None, base_dir=self.base_dir, setup=self.setup,
-                         sink=self._sink, dp_histories=False)  # fmt: skip
+                         sink=self._sink, dp_histories=False, environment=self.environment,
+                         motion_only=True)  # fmt: skip
 
     def _run_caught(self) -> None:
         try:
@@ -498,8 +528,8 @@ def _nonlinear(case) -> bool:
 
 def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None, sink=None,
                                duration=None, block: int = 4096, compiled=None,
-                               keep_states: bool = False,
-                               dp_histories: bool = True) -> dict:  # fmt: skip
+                               keep_states: bool = False, dp_histories: bool = True,
+                               environment: dict | None = None) -> dict:  # fmt: skip
     """:func:`simulate_coupled` for a ship with nonlinear tanks, and linear ones if the case
     mixes them (their :class:`~slosh_cli.kernels.tank_set.TankSet` closure in the same step):
     the step of :mod:`slosh_cli.kernels.nonlinear_coupled` (compiled for one nonlinear tank,
@@ -512,7 +542,8 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
     nonlinear tank (``verdicts``) and a stop beyond the model's limits (``stopped``).
     ``keep_states``: the linear tanks' modal states (``tank_states``, as
     :func:`simulate_coupled`) and the nonlinear tanks' β, β̇ (``nonlinear_states``) of every
-    output row. ``dp_histories`` False: no DP history (:func:`simulate_coupled`)."""
+    output row. ``dp_histories`` False: no DP history; ``environment``: the environment loads
+    computed once (:func:`simulate_coupled`)."""
     cm = nc.cm
     setup = setup or build_coupled_nonlinear(case, base_dir)
     sim = case.simulation
@@ -520,7 +551,7 @@ def simulate_coupled_nonlinear(case, progress=None, *, base_dir=None, setup=None
     n_steps = n_steps_of(T, sim.dt)
     dt, every = sim.dt, sim.output_every
     p = setup.p
-    L = environment_loads(case, p, n_steps, base_dir)
+    L = _environment(case, p, n_steps, base_dir, environment)
     t1, t2, env = L["tau_wave1"], L["tau_wave2"], L["env"]
     table = L["wave_table"]
     has_waves = L["waves"] is not None and p.db is not None

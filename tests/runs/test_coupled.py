@@ -622,6 +622,79 @@ def test_consistency_the_uncoupled_reference_beside_the_march_equals_it_after(
         assert np.abs(a["vessel/eta"][:, 3] - unc[:, 3]).max() > 1e-3  # the coupling shows
 
 
+def _sea_case(duration: float, follow: bool) -> Case:
+    """The reference case in the baseline sea (waves, wind and current, abeam)."""
+    data = _reference_case(duration).model_dump(mode="json", exclude_unset=True)
+    data["environment"] = {"waves": {"spectrum": "jonswap", "hs": 3.0, "tp": 8.7,
+                                     "direction_deg": 90, "spreading": 2, "n_directions": 3},
+                           "wind": {"speed": 13.79, "direction_deg": 90},
+                           "current": {"speed": 0.5, "direction_deg": 90}}  # fmt: skip
+    if follow:
+        data["vessel"]["wave_loads"] = "follow"
+    return validate(Case, data)
+
+
+@pytest.mark.parametrize("follow", [False, True])
+def test_the_uncoupled_reference_shares_the_seas_loads_and_is_the_frozen_ship(
+    tmp_path, monkeypatch, follow
+):
+    """The sea's loads (waves, wind, current) are computed once for the coupled march and its
+    uncoupled reference, and the reference is still the ``simulation.coupled: false`` ship in
+    that sea (its loads its own) to round-off, the loads at the initial heading or following
+    the ship: the frozen ship (more mass, the liquids' restoring) and the dry ship see the same
+    sea because the loads depend on the hull's database alone."""
+    from slosh_cli.runs import coupled as rc
+
+    calls = []
+    real = rc.environment_loads
+    monkeypatch.setattr(rc, "environment_loads",
+                        lambda *a, **k: (calls.append(1), real(*a, **k))[1])  # fmt: skip
+    case = _sea_case(60.0, follow)
+    path = run_coupled_case(case, tmp_path / "sea.h5")
+    assert len(calls) == 1
+    frozen = simulate_coupled(case.model_copy(
+        update={"simulation": case.simulation.model_copy(update={"coupled": False})}))  # fmt: skip
+    with h5py.File(path) as f:
+        unc = f["vessel_uncoupled/eta"][:]
+        assert np.abs(f["vessel/eta"][:, 3] - unc[:, 3]).max() > 1e-3  # the coupling shows
+    scale = np.abs(frozen["eta"]).max(axis=0)
+    assert scale[1] > 1e-2 and scale[3] > 1e-3  # the sea moves the ship (sway, roll)
+    assert np.all(np.abs(unc - frozen["eta"]).max(axis=0) <= 1e-10 * (scale + 1e-300))
+
+
+def test_a_march_on_given_environment_loads_is_the_march_on_its_own(tmp_path):
+    """Consistency: ``simulate_coupled(environment=…)`` (the loads computed once for several
+    runs) gives, bit for bit, the run that computes them, leaves the arrays it was given as they
+    were, and refuses loads on another time grid; ``motion_only`` rows are η and ν alone, those
+    of the whole rows."""
+    from slosh_cli.models.vessel import environment_loads
+
+    case = _sea_case(20.0, follow=False)
+    setup = build_coupled(case)
+    L = environment_loads(case, setup.p, case.simulation.n_steps)
+    before = {k: np.copy(v) for k, v in L.items() if isinstance(v, np.ndarray)}
+    rows: dict[str, list] = {"own": [], "given": [], "motion": []}
+
+    def sink_of(name):
+        return lambda t, vrows, tank_rows, fields: rows[name].append(vrows)
+
+    simulate_coupled(case, setup=setup, sink=sink_of("own"))
+    simulate_coupled(case, setup=setup, sink=sink_of("given"), environment=L)
+    simulate_coupled(case, setup=setup, sink=sink_of("motion"), environment=L, motion_only=True)
+    for k, v in before.items():
+        assert np.array_equal(L[k], v), k
+    own = {k: np.concatenate([r[k] for r in rows["own"]]) for k in rows["own"][0]}
+    given = {k: np.concatenate([r[k] for r in rows["given"]]) for k in rows["given"][0]}
+    assert set(own) == set(given) and {"wave_elevation", "tau_wind", "eta_lf"} <= set(own)
+    for k in own:
+        assert np.array_equal(own[k], given[k]), k
+    assert {k for r in rows["motion"] for k in r} == {"eta", "nu"}
+    for k in ("eta", "nu"):
+        assert np.array_equal(np.concatenate([r[k] for r in rows["motion"]]), own[k]), k
+    with pytest.raises(ValueError, match="time points"):
+        simulate_coupled(case, setup=setup, duration=10.0, environment=L)
+
+
 @pytest.mark.parametrize("which", ["coupled", "reference"])
 def test_a_failed_march_stops_the_uncoupled_reference_or_fails_the_run(
     tmp_path, monkeypatch, which
