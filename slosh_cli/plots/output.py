@@ -144,6 +144,9 @@ def save(fig, path, dpi: int = 110, tight: bool = True, rect=None) -> Path:
         legible(t)
     if tight:
         fig.tight_layout(rect=rect)
+        # placed: without this, tight_layout leaves a placeholder layout engine, for which
+        # savefig lays the whole figure out once more before drawing it (the same pixels)
+        fig.set_layout_engine(None)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
         fig.savefig(tmp, dpi=dpi, format="png")

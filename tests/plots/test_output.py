@@ -104,3 +104,39 @@ def test_the_envelope_draws_a_gap_for_a_bin_of_nan_only():
     te, ye = output.envelope(t, y)
     assert np.isnan(ye).any() and np.nanmax(ye) == np.nanmax(y) and np.nanmin(ye) == np.nanmin(y)
     assert not np.isnan(ye[(te < 1990) | (te > 2610)]).any()
+
+
+def _panels(layout=None):
+    fig, axes = plt.subplots(2, 2, figsize=(6, 4), layout=layout)
+    for i, ax in enumerate(axes.flat):
+        ax.plot(np.linspace(0, 1, 50), np.sin(np.linspace(0, 7 * (i + 1), 50)), label=f"c{i}")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel(f"signal {i} [m]")
+        ax.legend(loc="upper right")
+    fig.suptitle("panels")
+    return fig
+
+
+@pytest.mark.parametrize("tight", [True, False])
+def test_save_draws_a_figure_once_with_matplotlibs_pixels(tmp_path, monkeypatch, no_signal,
+                                                          tight):  # fmt: skip
+    """:func:`output.save` lays a figure out and draws it once (``tight_layout`` left a
+    placeholder layout engine behind, for which ``savefig`` ran a whole layout pass of the
+    figure before drawing it: 0.1 s of a plot's 0.3 s), and its PNG is pixel for pixel the one
+    matplotlib's own ``tight_layout()`` + ``savefig`` writes; a figure with its own layout
+    engine (constrained, ``tight=False``: the modes plot) keeps it."""
+    from matplotlib.figure import Figure
+    from matplotlib.image import imread
+
+    layout = None if tight else "constrained"
+    ref = _panels(layout)
+    if tight:
+        ref.tight_layout()
+    ref.savefig(tmp_path / "ref.png", dpi=110, format="png")
+    plt.close(ref)
+    draws = []
+    real = Figure.draw
+    monkeypatch.setattr(Figure, "draw", lambda self, r: (draws.append(1), real(self, r))[1])
+    path = output.save(_panels(layout), tmp_path / "ours.png", tight=tight)
+    assert np.array_equal(imread(path), imread(tmp_path / "ref.png"))
+    assert len(draws) == (1 if tight else 2)  # constrained: its layout pass, then the drawing
