@@ -1016,3 +1016,9 @@
   replacement: "self.setup = dataclasses.replace(setup, p=setup.p, runs=[], tanks=None,"
   physics: "the uncoupled reference's ship carries its liquids frozen (their rigid mass, Fossen 2011 eq. 3.44; /vessel_uncoupled), not the ship the coupled march adds the tanks to"
   tests: ["tests/runs/test_coupled.py::test_consistency_the_uncoupled_reference_beside_the_march_equals_it_after"]
+- name: uncoupled-reference-without-the-drift
+  file: slosh_cli/runs/coupled.py
+  original: "sink=self._sink, dp_histories=False, environment=self.environment,"
+  replacement: "sink=self._sink, dp_histories=False, environment={**self.environment, \"tau_wave2\": 0 * self.environment[\"tau_wave2\"]},"
+  physics: "the uncoupled reference meets the coupled march's sea, its second-order (Newman) drift loads included (Faltinsen 1990 ch. 5; the loads shared, docs/performance.md)"
+  tests: ["tests/runs/test_coupled.py::test_the_uncoupled_reference_shares_the_seas_loads_and_is_the_frozen_ship"]

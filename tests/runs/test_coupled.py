@@ -629,8 +629,7 @@ def _sea_case(duration: float, follow: bool) -> Case:
                                      "direction_deg": 90, "spreading": 2, "n_directions": 3},
                            "wind": {"speed": 13.79, "direction_deg": 90},
                            "current": {"speed": 0.5, "direction_deg": 90}}  # fmt: skip
-    if follow:
-        data["vessel"]["wave_loads"] = "follow"
+    data["vessel"]["wave_loads"] = "follow" if follow else "initial_heading"
     return validate(Case, data)
 
 
@@ -652,6 +651,11 @@ def test_the_uncoupled_reference_shares_the_seas_loads_and_is_the_frozen_ship(
     case = _sea_case(60.0, follow)
     path = run_coupled_case(case, tmp_path / "sea.h5")
     assert len(calls) == 1
+    L = real(case, build_coupled(case).p, case.simulation.n_steps)
+    if follow:  # the loads at the ship's pose, every step
+        assert L["wave_table"] is not None and not np.any(L["tau_wave1"])
+    else:  # tabulated at the initial heading: first order and the drift
+        assert L["wave_table"] is None and np.abs(L["tau_wave2"][:, 1]).max() > 1e3
     frozen = simulate_coupled(case.model_copy(
         update={"simulation": case.simulation.model_copy(update={"coupled": False})}))  # fmt: skip
     with h5py.File(path) as f:
