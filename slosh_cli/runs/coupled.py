@@ -177,7 +177,15 @@ def simulate_coupled(
         env=env,
         waves=table,
     )
+    t_load = time.perf_counter()
+    if compiled is not False and kernel.compilable(ctl, table):
+        # numba's first load of the cached loop in a process (≈ 0.3 s: its registries, the
+        # machine code) is set-up, not the march's: march_s grows with the run's length alone
+        from slosh_cli.runs.warm import load_cached  # the runs package is whole by now
+
+        load_cached((kernel_step._compiled().march_steps,))
     t_march = time.perf_counter()
+    t_load = t_march - t_load
     r = kernel.march(x0, n_steps, loads=loads, controller=ctl, output_every=sel_every,
                      progress=progress, on_block=on_block, block=block, compiled=compiled,
                      stream=True)  # fmt: skip
@@ -209,6 +217,7 @@ def simulate_coupled(
         "radiation": case.vessel.radiation if case.vessel.type == "database" else "lumped",
         **{f"mass_{k}" if not k.startswith("mass") else k: v for k, v in setup.bookkeeping.items()},
         **{f"setup_{k}": v for k, v in setup.timings.items()},
+        "kernel_load_s": t_load,  # the compiled loop read from numba's cache (wall time)
         "march_s": t_march,  # the steps with their outputs (wall time)
     }
     out["setup"] = setup

@@ -727,3 +727,42 @@ def test_a_failed_march_stops_the_uncoupled_reference_or_fails_the_run(
     if which == "coupled":  # stopped at one of its first blocks, not run to its end
         assert refs[0].done < len(refs[0].kept["eta"]) // 2
     assert sorted(p.name for p in tmp_path.iterdir()) == ["x.incomplete.h5"]
+
+
+def test_numbas_first_load_of_the_loop_is_set_up_not_march(tmp_path):
+    """In a fresh process (as ``slosh run``) numba's first load of the cached step loop — its
+    registries and the machine code, ≈ 0.3 s — is timed as ``/coupling`` ``kernel_load_s``,
+    before the march: ``march_s`` of a 20-s run is then the steps' milliseconds, and the march
+    time per simulated hour of a short run is not inflated by a fixed cost (the coupled bench's
+    linear growth)."""
+    import json
+    import subprocess
+    import sys
+
+    from slosh_cli.runs.warm import LINEAR_ENTRY_POINTS, cache_is_warm
+
+    if not cache_is_warm(LINEAR_ENTRY_POINTS):
+        pytest.skip("numba's cache is cold: the loop is compiled in the march (CI warms it first)")
+    case = _reference_case(20.0).model_dump(mode="json", exclude_unset=True)
+    case["outputs"]["uncoupled_reference"] = False
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(case))
+    code = (f"from slosh_cli.config import load_case; from slosh_cli.runs import run; "
+            f"run(load_case({str(path)!r}), {str(tmp_path / 'c.h5')!r})")  # fmt: skip
+    subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)
+    with h5py.File(tmp_path / "c.h5") as f:
+        a = dict(f["coupling"].attrs)
+    assert a["kernel_load_s"] > 0.05, json.dumps({k: str(v) for k, v in a.items()})
+    assert a["march_s"] < a["kernel_load_s"]
+
+
+def test_the_numpy_loop_loads_no_compiled_code(monkeypatch):
+    """``compiled=False`` (the numpy reference) reads nothing from numba's cache."""
+    from slosh_cli.runs import warm
+
+    def refuse(*a, **k):
+        raise AssertionError("loaded the compiled loop for the numpy one")
+
+    monkeypatch.setattr(warm, "load_cached", refuse)
+    H = simulate_coupled(_reference_case(2.0), compiled=False)
+    assert H["time"].size == 41  # the run itself, on the numpy loop
