@@ -18,7 +18,13 @@ checkout, an editable install), else ``$XDG_CACHE_HOME/slosh`` (``~/.cache/slosh
 ``NUMBA_CACHE_DIR`` when the user set it. The folder is passed to the processes a run starts
 (``NUMBA_CACHE_DIR``, with ``SLOSH_NUMBA_CACHE`` marking it as this module's). :func:`configure`
 runs when :mod:`slosh_cli.kernels` is first imported, before any kernel is defined (numba picks a
-kernel's cache folder when the kernel is decorated). Standard library only.
+kernel's cache folder when the kernel is decorated).
+
+What the cache holds for given kernels (:func:`cache_is_warm`), and its machine code loaded
+without compiling (:func:`load_cached`): by a run before its march's clock starts
+(:func:`slosh_cli.runs.coupled.simulate_coupled`), by the server a sweep's workers are forked
+from (:mod:`slosh_cli.sweep.preload`, through :mod:`slosh_cli.runs.warm`). Standard library
+only: the kernels are passed in.
 """
 
 from __future__ import annotations
@@ -139,3 +145,42 @@ def configure(environ=None) -> Path:
         config.CACHE_DIR = str(path)
     _prune(path, time.time())
     return path
+
+
+def _cache_index(kernel) -> dict:
+    """numba's cache index of ``kernel`` for its source as it is now ({signature key: data
+    file}); empty when there is none, when it is stale, without numba (a plain function) or for
+    an index numba cannot read."""
+    try:
+        return kernel._cache._cache_file._load_index()
+    except Exception:  # noqa: BLE001 - no numba, or a cache of another numba: no index
+        return {}
+
+
+def cache_is_warm(kernels) -> bool:
+    """Whether numba's disk cache holds machine code of every one of ``kernels`` for its source
+    as it is now: an index file whose source stamp (the module's modification time and size) is
+    the current one — numba's own test when it loads a cached kernel. A process that finds it
+    so loads the kernels instead of compiling them, and several such processes started at once
+    race for nothing (a sweep's workers need no warm-up run before them). False without numba
+    (the numpy loops: nothing to compile) and for a cache numba cannot read."""
+    return all(_cache_index(k) for k in kernels)
+
+
+def load_cached(kernels) -> int:
+    """Load into this process the machine code numba's disk cache holds for ``kernels``, compiling
+    nothing: each signature of a kernel's index whose whole cache key (the argument types, this
+    CPU, the function's bytecode) is the one this process would look up. A process forked after
+    it has the kernels in memory (the workers of a sweep, forked from a server that called
+    this: :mod:`slosh_cli.sweep.preload`) instead of reading them in its first run. Returns the
+    number of signatures loaded; 0 with a cold cache or without numba."""
+    n = 0
+    for k in kernels:
+        for key in _cache_index(k):
+            try:
+                if k._cache._index_key(key[0], k.targetctx.codegen()) == key:
+                    k.compile(key[0])  # found in the cache: loaded, not compiled
+                    n += 1
+            except Exception:  # noqa: BLE001 - a cache of another numba: not loaded
+                continue
+    return n

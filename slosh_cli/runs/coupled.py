@@ -29,6 +29,7 @@ from slosh_cli.io.hdf5 import ResultWriter
 from slosh_cli.kernels import nonlinear_coupled as nc
 from slosh_cli.kernels import step as kernel_step
 from slosh_cli.kernels.closed_loop import DPControl, axis_capacity, thrust_load_history
+from slosh_cli.kernels.jit_cache import load_cached
 from slosh_cli.kernels.step import Kernel, StepLoads, _wave_columns, lf_pose, linear_step
 from slosh_cli.kernels.vessel import split_lf_wf
 from slosh_cli.layout import VESSEL_HISTORIES, WAVE_DIRECTION_CONVENTION
@@ -181,8 +182,6 @@ def simulate_coupled(
     if compiled is not False and kernel.compilable(ctl, table):
         # numba's first load of the cached loop in a process (≈ 0.3 s: its registries, the
         # machine code) is set-up, not the march's: march_s grows with the run's length alone
-        from slosh_cli.runs.warm import load_cached  # the runs package is whole by now
-
         load_cached((kernel_step._compiled().march_steps,))
     t_march = time.perf_counter()
     t_load = t_march - t_load

@@ -35,7 +35,7 @@ import time
 from pathlib import Path
 
 from slosh_cli.config import Case, validate
-from slosh_cli.kernels import compiled, nonlinear_coupled, nonlinear_tank
+from slosh_cli.kernels import compiled, jit_cache, nonlinear_coupled, nonlinear_tank
 from slosh_cli.runs import run
 
 _SHIP = {"database": "supply80"}
@@ -188,43 +188,16 @@ ENTRY_POINTS = (compiled.march_steps, nonlinear_coupled.march_mixed, nonlinear_t
 LINEAR_ENTRY_POINTS = ENTRY_POINTS[:1]
 
 
-def _cache_index(kernel) -> dict:
-    """numba's cache index of ``kernel`` for its source as it is now ({signature key: data
-    file}); empty when there is none, when it is stale, without numba (a plain function) or for
-    an index numba cannot read."""
-    try:
-        return kernel._cache._cache_file._load_index()
-    except Exception:  # noqa: BLE001 - no numba, or a cache of another numba: no index
-        return {}
-
-
 def cache_is_warm(kernels=ENTRY_POINTS) -> bool:
-    """Whether numba's disk cache holds machine code of every one of ``kernels`` for its source
-    as it is now: an index file whose source stamp (the module's modification time and size) is
-    the current one — numba's own test when it loads a cached kernel. A process that finds it
-    so loads the kernels instead of compiling them, and several such processes started at once
-    race for nothing (a sweep's workers need no warm-up run before them). False without numba
-    (the numpy loops: nothing to compile) and for a cache numba cannot read."""
-    return all(_cache_index(k) for k in kernels)
+    """:func:`slosh_cli.kernels.jit_cache.cache_is_warm` of ``kernels``, by default every entry
+    point of the runs."""
+    return jit_cache.cache_is_warm(kernels)
 
 
 def load_cached(kernels=ENTRY_POINTS) -> int:
-    """Load into this process the machine code numba's disk cache holds for ``kernels``, compiling
-    nothing: each signature of a kernel's index whose whole cache key (the argument types, this
-    CPU, the function's bytecode) is the one this process would look up. A process forked after
-    it has the kernels in memory (the workers of a sweep, forked from a server that called
-    this: :mod:`slosh_cli.sweep.preload`) instead of reading them in its first run. Returns the
-    number of signatures loaded; 0 with a cold cache or without numba."""
-    n = 0
-    for k in kernels:
-        for key in _cache_index(k):
-            try:
-                if k._cache._index_key(key[0], k.targetctx.codegen()) == key:
-                    k.compile(key[0])  # found in the cache: loaded, not compiled
-                    n += 1
-            except Exception:  # noqa: BLE001 - a cache of another numba: not loaded
-                continue
-    return n
+    """:func:`slosh_cli.kernels.jit_cache.load_cached` of ``kernels``, by default every entry
+    point of the runs."""
+    return jit_cache.load_cached(kernels)
 
 
 def warm(group: str) -> dict[str, float]:

@@ -758,11 +758,11 @@ def test_numbas_first_load_of_the_loop_is_set_up_not_march(tmp_path):
 
 def test_the_numpy_loop_loads_no_compiled_code(monkeypatch):
     """``compiled=False`` (the numpy reference) reads nothing from numba's cache."""
-    from slosh_cli.runs import warm
+    from slosh_cli.runs import coupled as rc
 
     def refuse(*a, **k):
         raise AssertionError("loaded the compiled loop for the numpy one")
 
-    monkeypatch.setattr(warm, "load_cached", refuse)
+    monkeypatch.setattr(rc, "load_cached", refuse)
     H = simulate_coupled(_reference_case(2.0), compiled=False)
     assert H["time"].size == 41  # the run itself, on the numpy loop
