@@ -128,26 +128,29 @@ def simulate_coupled(
         eta, nu = X[:, :6], X[:, 6:12]
         if motion_only:
             return {"eta": eta, "nu": nu}
-        XW = live["x_wf"] if live["x_wf"] is not None else np.zeros_like(X)
-        t = live["t"]
-        rows = {
-            "eta": eta,
-            "nu": nu,
-            "nu_dot": live["xdot"][:, 6:12],
-            **split_lf_wf(eta, nu, XW),
-            "wave_elevation": waves_field.elevation(t)
-            if waves_field is not None
-            else np.zeros(t.size),
-            "tau_tanks": live["tau_tanks"],
-            "iterations": live["iterations"].astype(float),
-        }
-        steps = slice(i0 * sel_every, (i1 - 1) * sel_every + 1, sel_every)
-        if table is not None:  # the loads the kernel evaluated at the LF pose
-            rows["tau_wave1"] = live["tau_waves"][:, :6]
-            rows["tau_wave2"] = live["tau_waves"][:, 6:]
-        else:
-            rows["tau_wave1"], rows["tau_wave2"] = t1[steps], t2[steps]
-        rows.update(_env_loads(p, rows, None if env is None else env[steps]))
+        # rows past a blow-up of the state hold inf or NaN: the writer names the first one
+        # (SloshDivergenceError), so the histories derived from them warn of nothing
+        with np.errstate(invalid="ignore", over="ignore"):
+            XW = live["x_wf"] if live["x_wf"] is not None else np.zeros_like(X)
+            t = live["t"]
+            rows = {
+                "eta": eta,
+                "nu": nu,
+                "nu_dot": live["xdot"][:, 6:12],
+                **split_lf_wf(eta, nu, XW),
+                "wave_elevation": waves_field.elevation(t)
+                if waves_field is not None
+                else np.zeros(t.size),
+                "tau_tanks": live["tau_tanks"],
+                "iterations": live["iterations"].astype(float),
+            }
+            steps = slice(i0 * sel_every, (i1 - 1) * sel_every + 1, sel_every)
+            if table is not None:  # the loads the kernel evaluated at the LF pose
+                rows["tau_wave1"] = live["tau_waves"][:, :6]
+                rows["tau_wave2"] = live["tau_waves"][:, 6:]
+            else:
+                rows["tau_wave1"], rows["tau_wave2"] = t1[steps], t2[steps]
+            rows.update(_env_loads(p, rows, None if env is None else env[steps]))
         return rows
 
     kept = [[] for _ in setup.runs]
@@ -179,9 +182,10 @@ def simulate_coupled(
         waves=table,
     )
     t_load = time.perf_counter()
-    if compiled is not False and kernel.compilable(ctl, table):
-        # numba's first load of the cached loop in a process (≈ 0.3 s: its registries, the
-        # machine code) is set-up, not the march's: march_s grows with the run's length alone
+    if compiled is not False and kernel.compilable(None, table):  # a DP loop's own test needs
+        # its first control, in the march. numba's first load of the cached loop in a process
+        # (≈ 0.3 s: its registries, the machine code) is set-up, not the march's: march_s
+        # grows with the run's length alone
         load_cached((kernel_step._compiled().march_steps,))
     t_march = time.perf_counter()
     t_load = t_march - t_load
