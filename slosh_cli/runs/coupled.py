@@ -181,11 +181,11 @@ def simulate_coupled(
         env=env,
         waves=table,
     )
+    # numba's first load of the cached loop in a process (≈ 0.3 s: its registries, the machine
+    # code) is set-up, not the march's: march_s grows with the run's length alone. Asked without
+    # the DP controller, whose own test needs its first control (made in the march).
     t_load = time.perf_counter()
-    if compiled is not False and kernel.compilable(None, table):  # a DP loop's own test needs
-        # its first control, in the march. numba's first load of the cached loop in a process
-        # (≈ 0.3 s: its registries, the machine code) is set-up, not the march's: march_s
-        # grows with the run's length alone
+    if compiled is not False and kernel.compilable(None, table):
         load_cached((kernel_step._compiled().march_steps,))
     t_march = time.perf_counter()
     t_load = t_march - t_load
