@@ -183,10 +183,13 @@ def simulate_coupled(
     )
     # numba's first load of the cached loop in a process (≈ 0.3 s: its registries, the machine
     # code) is set-up, not the march's: march_s grows with the run's length alone. Asked without
-    # the DP controller, whose own test needs its first control (made in the march).
+    # the DP controller, whose own test needs its first control (made in the march); once in
+    # a process (a loaded loop has its overload: numba's index is not read again)
     t_load = time.perf_counter()
     if compiled is not False and kernel.compilable(None, table):
-        load_cached((kernel_step._compiled().march_steps,))
+        steps = kernel_step._compiled().march_steps
+        if not steps.overloads:
+            load_cached((steps,))
     t_march = time.perf_counter()
     t_load = t_march - t_load
     r = kernel.march(x0, n_steps, loads=loads, controller=ctl, output_every=sel_every,
