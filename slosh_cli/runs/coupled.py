@@ -355,8 +355,7 @@ def run_coupled_case(case, out_path, progress=None, *, base_dir=None) -> Path:
         reference, env_loads = None, None
         if case.outputs.uncoupled_reference and setup.coupled:
             # the sea's loads once for both runs (the same hull database: only it enters them)
-            sim = case.simulation
-            env_loads = environment_loads(case, setup.p, n_steps_of(sim.duration, sim.dt), base_dir)
+            env_loads = environment_loads(case, setup.p, n_steps, base_dir)
             reference = UncoupledReference(case, setup.frozen() if nonlin else setup, base_dir,
                                            environment=env_loads)  # fmt: skip
         # beside the coupled march when the cores allow; stopped if anything below fails
